@@ -29,6 +29,7 @@
 #include "blendshape/vertex_normals.h"
 #include "common/error.h"
 #include "keyframe/track.h"
+#include "private/vtkAnimKitKeptArrays.h"
 
 vtkStandardNewMacro(vtkBlendShapeFilter);
 
@@ -60,6 +61,10 @@ struct BlendedArray
   int DataType = VTK_FLOAT;
   int Components = 3;
   std::unique_ptr<animkit::BlendShapes> Blend;
+  // The output array kept between executions (see private/vtkAnimKitKeptArrays.h); for the
+  // points (array 0) the kept vtkPoints.
+  vtkSmartPointer<vtkDataArray> Kept;
+  vtkSmartPointer<vtkPoints> KeptPoints;
 };
 
 std::string Quote(const std::string& s)
@@ -243,6 +248,7 @@ struct vtkBlendShapeFilter::Internals
 
   std::vector<double> Evaluated;
   Eigen::VectorXd PointScratch, NormalScratch;
+  vtkSmartPointer<vtkDataArray> KeptNormals;
 
   void ClearCache()
   {
@@ -508,15 +514,52 @@ int vtkBlendShapeFilter::RequestData(
 }
 
 int vtkBlendShapeFilter::ExecuteBlend(
-  vtkPolyData* base, vtkPolyData* const* inputTargets, int numTargets, double time, vtkPolyData* output)
+  vtkPolyData* base, vtkPolyData* const* targets, int numTargets, double time, vtkPolyData* output)
+{
+  output->Initialize();
+  BlendedArrays blended;
+  if (!this->BlendArrays(base, targets, numTargets, time, blended))
+  {
+    return 0;
+  }
+  // The output: the base's structure and arrays, the blended ones in place of theirs.
+  output->CopyStructure(base);
+  output->GetPointData()->PassData(base->GetPointData());
+  output->GetCellData()->PassData(base->GetCellData());
+  output->GetFieldData()->PassData(base->GetFieldData());
+  AddBlendedArrays(blended, output);
+  return 1;
+}
+
+void vtkBlendShapeFilter::AddBlendedArrays(const BlendedArrays& blended, vtkPolyData* output)
+{
+  output->SetPoints(blended.Points);
+  vtkPointData* pd = output->GetPointData();
+  for (vtkDataArray* a : blended.Arrays)
+  {
+    pd->AddArray(a);
+  }
+  if (blended.Normals)
+  {
+    if (vtkDataArray* old = pd->GetNormals())
+    {
+      pd->RemoveArray(old->GetName());
+    }
+    pd->RemoveArray("Normals");
+    pd->SetNormals(blended.Normals);
+  }
+}
+
+int vtkBlendShapeFilter::BlendArrays(
+  vtkPolyData* base, vtkPolyData* const* inputTargets, int numTargets, double time, BlendedArrays& result)
 {
   Internals& impl = *this->Impl;
-  output->Initialize();
   impl.Evaluated.clear();
+  result = BlendedArrays();
 
   auto failWith = [&](const std::string& message) {
     vtkErrorMacro(<< message);
-    output->Initialize();
+    result = BlendedArrays();
     return 0;
   };
 
@@ -707,45 +750,33 @@ int vtkBlendShapeFilter::ExecuteBlend(
     const Eigen::Map<const Eigen::VectorXd> w(weights.data(), numTargets);
     impl.Arrays[0].Blend->check_weights(w);
 
-    // The output: the base's structure with blended arrays.
-    output->CopyStructure(base);
-    output->GetPointData()->PassData(base->GetPointData());
-    output->GetCellData()->PassData(base->GetCellData());
-    output->GetFieldData()->PassData(base->GetFieldData());
-    vtkSmartPointer<vtkDataArray> blendedPoints;
+    // The blended arrays overwrite the kept ones of the previous evaluation when nobody else
+    // holds them (no allocation per frame).
+    vtkDataArray* blendedPoints = nullptr;
     for (std::size_t a = 0; a < impl.Arrays.size(); ++a)
     {
-      const BlendedArray& ba = impl.Arrays[a];
+      BlendedArray& ba = impl.Arrays[a];
       const vtkIdType n = static_cast<vtkIdType>(ba.Blend->size());
-      vtkSmartPointer<vtkDataArray> out;
-      if (ba.DataType == VTK_DOUBLE)
-      {
-        auto d = vtkSmartPointer<vtkDoubleArray>::New();
-        d->SetNumberOfComponents(ba.Components);
-        d->SetNumberOfTuples(n / ba.Components);
-        ba.Blend->evaluate(w, Eigen::Map<Eigen::VectorXd>(d->GetPointer(0), n));
-        out = d;
-      }
-      else
-      {
-        auto f = vtkSmartPointer<vtkFloatArray>::New();
-        f->SetNumberOfComponents(ba.Components);
-        f->SetNumberOfTuples(n / ba.Components);
-        ba.Blend->evaluate(w, Eigen::Map<Eigen::VectorXf>(f->GetPointer(0), n));
-        out = f;
-      }
+      vtkDataArray* out = nullptr;
       if (a == 0)
       {
-        out->SetName(base->GetPoints()->GetData()->GetName());
-        auto points = vtkSmartPointer<vtkPoints>::New();
-        points->SetData(out);
-        output->SetPoints(points);
+        result.Points = vtkAnimKitKeptArrays::WritablePoints(
+          ba.KeptPoints, ba.DataType, base->GetPoints()->GetData()->GetName(), n / ba.Components);
+        out = result.Points->GetData();
         blendedPoints = out;
       }
       else
       {
-        out->SetName(ba.Name.c_str());
-        output->GetPointData()->AddArray(out);
+        out = vtkAnimKitKeptArrays::Writable(ba.Kept, ba.DataType, ba.Name.c_str(), ba.Components, n / ba.Components);
+        result.Arrays.push_back(out);
+      }
+      if (ba.DataType == VTK_DOUBLE)
+      {
+        ba.Blend->evaluate(w, Eigen::Map<Eigen::VectorXd>(static_cast<double*>(out->GetVoidPointer(0)), n));
+      }
+      else
+      {
+        ba.Blend->evaluate(w, Eigen::Map<Eigen::VectorXf>(static_cast<float*>(out->GetVoidPointer(0)), n));
       }
     }
 
@@ -761,30 +792,17 @@ int vtkBlendShapeFilter::ExecuteBlend(
       impl.NormalScratch.resize(n);
       WithFlatValues(blendedPoints, [&](const auto& values) { impl.PointScratch = values.template cast<double>(); });
       animkit::vertex_normals(impl.PointScratch, impl.Triangles, impl.NormalScratch);
-      vtkSmartPointer<vtkDataArray> normals;
-      if (blendedPoints->GetDataType() == VTK_DOUBLE)
+      vtkDataArray* normals = vtkAnimKitKeptArrays::Writable(
+        impl.KeptNormals, blendedPoints->GetDataType(), "Normals", 3, n / 3);
+      if (normals->GetDataType() == VTK_DOUBLE)
       {
-        auto d = vtkSmartPointer<vtkDoubleArray>::New();
-        d->SetNumberOfComponents(3);
-        d->SetNumberOfTuples(n / 3);
-        Eigen::Map<Eigen::VectorXd>(d->GetPointer(0), n) = impl.NormalScratch;
-        normals = d;
+        Eigen::Map<Eigen::VectorXd>(static_cast<double*>(normals->GetVoidPointer(0)), n) = impl.NormalScratch;
       }
       else
       {
-        auto f = vtkSmartPointer<vtkFloatArray>::New();
-        f->SetNumberOfComponents(3);
-        f->SetNumberOfTuples(n / 3);
-        Eigen::Map<Eigen::VectorXf>(f->GetPointer(0), n) = impl.NormalScratch.cast<float>();
-        normals = f;
+        Eigen::Map<Eigen::VectorXf>(static_cast<float*>(normals->GetVoidPointer(0)), n) = impl.NormalScratch.cast<float>();
       }
-      normals->SetName("Normals");
-      if (vtkDataArray* old = output->GetPointData()->GetNormals())
-      {
-        output->GetPointData()->RemoveArray(old->GetName());
-      }
-      output->GetPointData()->RemoveArray("Normals");
-      output->GetPointData()->SetNormals(normals);
+      result.Normals = normals;
     }
 
     impl.Evaluated = weights;

@@ -52,6 +52,11 @@
 #include "AnimKitFiltersModule.h"
 #include "vtkPolyDataAlgorithm.h"
 
+#include <vector>
+
+class vtkDataArray;
+class vtkPoints;
+
 class vtkAlgorithmOutput;
 class vtkDataObject;
 class vtkPolyData;
@@ -157,6 +162,26 @@ protected:
   /// `time` (seconds), its settings and caches, outside the executive: what RequestData computes
   /// from its inputs (no time stamp). Returns 1, or 0 after vtkErrorMacro with the output empty.
   int ExecuteBlend(vtkPolyData* base, vtkPolyData* const* targets, int numTargets, double time, vtkPolyData* output);
+
+  /// What one blend computes: the blended points, the other blended point arrays (named as the
+  /// base's) and, with ComputeNormals, the recomputed normals (named "Normals"). The arrays are the
+  /// filter's own, overwritten in place by its next blend when nobody else holds them: valid until
+  /// then.
+  struct BlendedArrays
+  {
+    vtkPoints* Points = nullptr;
+    std::vector<vtkDataArray*> Arrays;
+    vtkDataArray* Normals = nullptr;
+  };
+
+  /// The arrays ExecuteBlend puts in its output, without building the output: the step of
+  /// ExecuteBlend that a caller assembling its own output (vtkRigAnimation) shares. Returns 1, or 0
+  /// after vtkErrorMacro with `blended` empty.
+  int BlendArrays(vtkPolyData* base, vtkPolyData* const* targets, int numTargets, double time, BlendedArrays& blended);
+
+  /// Puts `blended` into `output` (a copy of the base's structure and arrays): the points, the
+  /// blended arrays in place of the base's, the normals in place of the base's normals.
+  static void AddBlendedArrays(const BlendedArrays& blended, vtkPolyData* output);
 
   int WeightInterpolation = LINEAR;
   int WeightExtrapolation = EXTRAPOLATE_CONSTANT;

@@ -18,6 +18,7 @@
 #include "vtkSmartPointer.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 
+#include "private/vtkAnimKitKeptArrays.h"
 #include "private/vtkAnimKitSkeletonIO.h"
 #include "skinning/dual_quaternion_skinning.h"
 #include "skinning/linear_blend_skinning.h"
@@ -187,6 +188,10 @@ struct vtkLinearBlendSkinning::Internals
   animkit::Transforms Posed;
   animkit::Transforms Bind;
   animkit::Transforms M;
+  // The output points and normals kept between executions (see private/vtkAnimKitKeptArrays.h).
+  vtkSmartPointer<vtkPoints> OutPoints;
+  vtkSmartPointer<vtkDataArray> OutNormals;
+  vtkSmartPointer<vtkDataArray> ConvertedNormals;
 };
 
 vtkLinearBlendSkinning::vtkLinearBlendSkinning()
@@ -246,13 +251,51 @@ int vtkLinearBlendSkinning::RequestData(
 
 int vtkLinearBlendSkinning::ExecuteSkinning(vtkPointSet* mesh, vtkPolyData* skeletonData, vtkPointSet* output)
 {
+  output->Initialize();
+  if (!mesh || !skeletonData)
+  {
+    this->NumberOfNormalizedVertices = 0;
+    vtkErrorMacro(<< (mesh ? "no skeleton on input port 1" : "no mesh on input port 0"));
+    return 0;
+  }
+  vtkDataArray* normals = this->TransformNormals ? mesh->GetPointData()->GetNormals() : nullptr;
+  SkinnedArrays skinned;
+  if (!this->SkinArrays(mesh, mesh->GetPoints() ? mesh->GetPoints()->GetData() : nullptr, normals, skeletonData, skinned))
+  {
+    return 0;
+  }
+  output->ShallowCopy(mesh);
+  AddSkinnedArrays(skinned, normals, output);
+  return 1;
+}
+
+void vtkLinearBlendSkinning::AddSkinnedArrays(const SkinnedArrays& skinned, vtkDataArray* normals, vtkPointSet* output)
+{
+  if (skinned.Points)
+  {
+    output->SetPoints(skinned.Points);
+  }
+  if (skinned.Normals)
+  {
+    vtkPointData* opd = output->GetPointData();
+    if (normals && normals->GetName())
+    {
+      opd->RemoveArray(normals->GetName());
+    }
+    opd->SetNormals(skinned.Normals);
+  }
+}
+
+int vtkLinearBlendSkinning::SkinArrays(
+  vtkPointSet* mesh, vtkDataArray* inPoints, vtkDataArray* inNormals, vtkPolyData* skeletonData, SkinnedArrays& result)
+{
+  result = SkinnedArrays();
+  this->NumberOfNormalizedVertices = 0;
   if (!mesh || !skeletonData)
   {
     vtkErrorMacro(<< (mesh ? "no skeleton on input port 1" : "no mesh on input port 0"));
     return 0;
   }
-  output->Initialize();
-  this->NumberOfNormalizedVertices = 0;
   try
   {
     Internals& impl = *this->Impl;
@@ -296,29 +339,30 @@ int vtkLinearBlendSkinning::ExecuteSkinning(vtkPointSet* mesh, vtkPolyData* skel
       impl.HasSkeleton = true;
     }
 
-    output->ShallowCopy(mesh);
-    if (n == 0)
+    if (n == 0 || !inPoints)
     {
       return 1;
     }
-    vtkDataArray* inPoints = mesh->GetPoints()->GetData();
+    if (inPoints->GetNumberOfComponents() != 3 || inPoints->GetNumberOfTuples() != n)
+    {
+      animkit::fail("points to skin: ", inPoints->GetNumberOfTuples(), " tuples of ", inPoints->GetNumberOfComponents(),
+        " components, expected ", n, " of 3");
+    }
     vtkSmartPointer<vtkDataArray> points = inPoints;
-    const bool isFloat = inPoints->GetDataType() == VTK_FLOAT;
-    if (!isFloat && inPoints->GetDataType() != VTK_DOUBLE)
+    if (inPoints->GetDataType() != VTK_FLOAT && inPoints->GetDataType() != VTK_DOUBLE)
     {
       auto converted = vtkSmartPointer<vtkDoubleArray>::New();
       converted->DeepCopy(inPoints);
       points = converted;
     }
-    vtkSmartPointer<vtkDataArray> outPointData;
-    outPointData.TakeReference(points->NewInstance());
-    outPointData->SetNumberOfComponents(3);
-    outPointData->SetNumberOfTuples(n);
-    outPointData->SetName(inPoints->GetName());
+    // The skinned points (and normals) overwrite the kept ones of the previous execution when
+    // nobody else holds them (no allocation per frame).
+    vtkPoints* outPoints =
+      vtkAnimKitKeptArrays::WritablePoints(impl.OutPoints, points->GetDataType(), inPoints->GetName(), n);
+    vtkDataArray* outPointData = outPoints->GetData();
 
-    vtkDataArray* inNormals = this->TransformNormals ? mesh->GetPointData()->GetNormals() : nullptr;
     vtkSmartPointer<vtkDataArray> normals;
-    vtkSmartPointer<vtkDataArray> outNormals;
+    vtkDataArray* outNormals = nullptr;
     if (inNormals && inNormals->GetNumberOfComponents() == 3 && inNormals->GetNumberOfTuples() == n)
     {
       normals = inNormals;
@@ -327,16 +371,12 @@ int vtkLinearBlendSkinning::ExecuteSkinning(vtkPointSet* mesh, vtkPolyData* skel
         normals.TakeReference(points->NewInstance());
         normals->DeepCopy(inNormals);
       }
-      outNormals.TakeReference(points->NewInstance());
-      outNormals->SetNumberOfComponents(3);
-      outNormals->SetNumberOfTuples(n);
+      outNormals = vtkAnimKitKeptArrays::Writable(impl.OutNormals, points->GetDataType(), inNormals->GetName(), 3, n);
     }
     else if (inNormals)
     {
-      vtkErrorMacro(<< "point normals '" << (inNormals->GetName() ? inNormals->GetName() : "")
-                    << "' must have 3 components and one tuple per point");
-      output->Initialize();
-      return 0;
+      animkit::fail("point normals '", inNormals->GetName() ? inNormals->GetName() : "",
+        "' must have 3 components and one tuple per point");
     }
 
     if (points->GetDataType() == VTK_FLOAT)
@@ -358,27 +398,24 @@ int vtkLinearBlendSkinning::ExecuteSkinning(vtkPointSet* mesh, vtkPolyData* skel
       Skin<double>(this->Method, points, normals, impl.Weights, nullptr, impl.M, outPointData, outNormals);
     }
 
-    vtkNew<vtkPoints> outPoints;
-    outPoints->SetData(outPointData);
-    output->SetPoints(outPoints);
+    result.Points = outPoints;
     if (outNormals)
     {
-      vtkSmartPointer<vtkDataArray> finalNormals = outNormals;
+      result.Normals = outNormals;
       if (inNormals->GetDataType() != outNormals->GetDataType())
       {
-        finalNormals.TakeReference(inNormals->NewInstance());
-        finalNormals->DeepCopy(outNormals);
+        // Normals of another type than the points: skinned in the points' type, returned in theirs.
+        impl.ConvertedNormals.TakeReference(inNormals->NewInstance());
+        impl.ConvertedNormals->DeepCopy(outNormals);
+        impl.ConvertedNormals->SetName(inNormals->GetName());
+        result.Normals = impl.ConvertedNormals;
       }
-      finalNormals->SetName(inNormals->GetName());
-      vtkPointData* opd = output->GetPointData();
-      opd->RemoveArray(inNormals->GetName());
-      opd->SetNormals(finalNormals);
     }
   }
   catch (const animkit::Error& e)
   {
     vtkErrorMacro(<< e.what());
-    output->Initialize();
+    result = SkinnedArrays();
     return 0;
   }
   return 1;

@@ -55,6 +55,8 @@
 #include "vtkPointSetAlgorithm.h"
 
 class vtkAlgorithmOutput;
+class vtkDataArray;
+class vtkPoints;
 class vtkDataObject;
 class vtkPointSet;
 class vtkPolyData;
@@ -131,6 +133,26 @@ protected:
   /// computes from its two inputs (no time stamp). Returns 1, or 0 after vtkErrorMacro with the
   /// output empty (a null `mesh` or `skeleton` is reported as the missing input port).
   int ExecuteSkinning(vtkPointSet* mesh, vtkPolyData* skeleton, vtkPointSet* output);
+
+  /// What one skinning computes: the skinned points and, when normals were given, the skinned
+  /// normals (of the given normals' type and name). The filter's own arrays, overwritten in place
+  /// by its next skinning when nobody else holds them: valid until then.
+  struct SkinnedArrays
+  {
+    vtkPoints* Points = nullptr;
+    vtkDataArray* Normals = nullptr;
+  };
+
+  /// The step of ExecuteSkinning that a caller assembling its own output (vtkRigAnimation) shares:
+  /// skins `points` (3 components, one tuple per point of `mesh`; null: nothing to skin) and
+  /// `normals` (may be null) with the weights of `mesh` by `skeleton`. Returns 1, or 0 after
+  /// vtkErrorMacro with `skinned` empty.
+  int SkinArrays(
+    vtkPointSet* mesh, vtkDataArray* points, vtkDataArray* normals, vtkPolyData* skeleton, SkinnedArrays& skinned);
+
+  /// Puts `skinned` into `output` (a shallow copy of the mesh): the points, and the skinned normals
+  /// in place of `normals` (the normals that were skinned).
+  static void AddSkinnedArrays(const SkinnedArrays& skinned, vtkDataArray* normals, vtkPointSet* output);
 
   int Method = LINEAR;
   vtkTypeBool TransformNormals = 1;

@@ -9,6 +9,7 @@
 #include "vtkAlgorithmOutput.h"
 #include "vtkBlendShapeFilter.h"
 #include "vtkCallbackCommand.h"
+#include "vtkCellData.h"
 #include "vtkCommand.h"
 #include "vtkDataArray.h"
 #include "vtkFieldData.h"
@@ -166,17 +167,18 @@ struct vtkRigAnimation::Internals
   vtkNew<vtkLinearBlendSkinning> Skin;
   std::vector<vtkPolyData*> TargetData;
   vtkNew<vtkPolyData> Posed;
-  vtkNew<vtkPolyData> Blended;
-  vtkNew<vtkPolyData> Skinned;
+  // The two steps' results: the filters' own arrays, assembled into this filter's output (no
+  // intermediate polydata).
+  vtkBlendShapeFilter::BlendedArrays Blended;
+  vtkLinearBlendSkinning::SkinnedArrays Skinned;
   ErrorCatcher Errors;
   // What Blended and Skinned were computed from (the MTimes of the step's settings and inputs), as
   // a pipeline would keep a filter's output while neither changes: a frame that changes the pose
-  // only reuses the blend, one that changes nothing reuses the skinned mesh.
+  // only reuses the blend, one that changes nothing reuses the skinned arrays.
   bool BlendValid = false;
   vtkMTimeType BlendTime = 0;
   bool SkinValid = false;
-  vtkPolyData* SkinMesh = nullptr;
-  vtkMTimeType SkinMeshTime = 0;
+  vtkDataArray* SkinNormals = nullptr;
   vtkMTimeType SkinPoseTime = 0;
   vtkMTimeType SkinTime = 0;
   std::vector<double> Evaluated;
@@ -400,10 +402,9 @@ int vtkRigAnimation::RequestData(
 {
   vtkMultiBlockDataSet* rig = vtkMultiBlockDataSet::GetData(inputVector[0], 0);
   vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  // (The executive has initialized both outputs.)
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
   vtkPolyData* skeletonOut = vtkPolyData::GetData(outputVector, 1);
-  output->Initialize();
-  skeletonOut->Initialize();
   if (!rig)
   {
     vtkErrorMacro(<< "no rig (vtkMultiBlockDataSet) on input port 0");
@@ -458,41 +459,54 @@ int vtkRigAnimation::RequestData(
     impl.Skin->SetTransformNormals(this->ComputeNormals);
     impl.Errors.Message.clear();
     vtkPolyData* mesh = impl.Mesh;
-    if (!impl.Targets.empty())
+    const bool blends = !impl.Targets.empty();
+    if (blends && (!impl.BlendValid || impl.BlendTime != impl.Blend->GetMTime()))
     {
-      if (!impl.BlendValid || impl.BlendTime != impl.Blend->GetMTime())
-      {
-        impl.BlendValid = false;
-        impl.SkinValid = false;
-        if (!impl.Blend->ExecuteBlend(impl.Mesh, impl.TargetData.data(), static_cast<int>(impl.TargetData.size()),
-              time, impl.Blended))
-        {
-          vtkErrorMacro(<< impl.Errors.Message);
-          output->Initialize();
-          return 0;
-        }
-        impl.BlendTime = impl.Blend->GetMTime();
-        impl.BlendValid = true;
-      }
-      mesh = impl.Blended;
-    }
-    if (!impl.SkinValid || impl.SkinMesh != mesh || impl.SkinMeshTime != mesh->GetMTime() ||
-      impl.SkinPoseTime != impl.Posed->GetMTime() || impl.SkinTime != impl.Skin->GetMTime())
-    {
+      impl.BlendValid = false;
       impl.SkinValid = false;
-      if (!impl.Skin->ExecuteSkinning(mesh, impl.Posed, impl.Skinned))
+      if (!impl.Blend->BlendArrays(
+            mesh, impl.TargetData.data(), static_cast<int>(impl.TargetData.size()), time, impl.Blended))
       {
         vtkErrorMacro(<< impl.Errors.Message);
-        output->Initialize();
         return 0;
       }
-      impl.SkinMesh = mesh;
-      impl.SkinMeshTime = mesh->GetMTime();
+      impl.BlendTime = impl.Blend->GetMTime();
+      impl.BlendValid = true;
+    }
+    // What the skinning filter would read from the blendshape filter's output: the blended points,
+    // and with ComputeNormals the normals (the recomputed ones when blending).
+    vtkDataArray* points =
+      blends ? impl.Blended.Points->GetData() : (mesh->GetPoints() ? mesh->GetPoints()->GetData() : nullptr);
+    vtkDataArray* normals = nullptr;
+    if (this->ComputeNormals)
+    {
+      normals = blends && impl.Blended.Normals ? impl.Blended.Normals : mesh->GetPointData()->GetNormals();
+    }
+    if (!impl.SkinValid || impl.SkinNormals != normals || impl.SkinPoseTime != impl.Posed->GetMTime() ||
+      impl.SkinTime != impl.Skin->GetMTime())
+    {
+      impl.SkinValid = false;
+      if (!impl.Skin->SkinArrays(mesh, points, normals, impl.Posed, impl.Skinned))
+      {
+        vtkErrorMacro(<< impl.Errors.Message);
+        return 0;
+      }
+      impl.SkinNormals = normals;
       impl.SkinPoseTime = impl.Posed->GetMTime();
       impl.SkinTime = impl.Skin->GetMTime();
       impl.SkinValid = true;
     }
-    output->ShallowCopy(impl.Skinned);
+    // The output: the bind mesh's structure and arrays, the blended arrays in place of theirs, then
+    // the skinned points and normals (what the two filters in a pipeline give).
+    output->CopyStructure(mesh);
+    output->GetPointData()->PassData(mesh->GetPointData());
+    output->GetCellData()->PassData(mesh->GetCellData());
+    output->GetFieldData()->PassData(mesh->GetFieldData());
+    if (blends)
+    {
+      vtkBlendShapeFilter::AddBlendedArrays(impl.Blended, output);
+    }
+    vtkLinearBlendSkinning::AddSkinnedArrays(impl.Skinned, normals, output);
     skeletonOut->ShallowCopy(impl.Posed);
   }
   catch (const animkit::Error& e)

@@ -162,8 +162,8 @@ Index BlendShapes::check_weights(const Eigen::Ref<const Eigen::VectorXd>& weight
           num_targets_, " targets");
   Index nonzero = 0;
   for (Index t = 0; t < num_targets_; ++t) {
-    require(std::isfinite(weights[t]), "blend shapes: non-finite weight for target ", describe(t), ": ",
-            weights[t]);
+    // (The message is built only on failure: describe() makes a string.)
+    if (!std::isfinite(weights[t])) fail("blend shapes: non-finite weight for target ", describe(t), ": ", weights[t]);
     if (weights[t] != 0.0) ++nonzero;
   }
   return nonzero;

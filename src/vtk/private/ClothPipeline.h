@@ -47,6 +47,7 @@
 #include "cloth/diagnostics.h"
 #include "cloth/simulator.h"
 #include "common/error.h"
+#include "vtkAnimKitKeptArrays.h"
 
 #if defined(__linux__)
 #include <sys/mman.h>
@@ -699,7 +700,7 @@ struct OutputArrays {
 /// in place when nobody else holds them (reference count 1: the executive has released the
 /// previous output and no consumer kept a reference); an array still held elsewhere (a shallow
 /// copy downstream, a cached time step, a Python reference) is left untouched and replaced by a
-/// new one, so data handed out earlier never changes under its holder. The cells are the scene's
+/// new one, so data handed out earlier never changes under its holder (vtkAnimKitKeptArrays.h). The cells are the scene's
 /// cell arrays, shared by reference (the topology is constant). Force is evaluated into a kept
 /// #V by 3 scratch and the diagnostics into kept vectors, then copied into VTK's interleaved
 /// (array of structures) layout. Call reset() when the scene changes.
@@ -718,27 +719,20 @@ public:
     const Eigen::Map<const Points> x = st.x(), v = st.v();
     const Eigen::Index n = x.rows();
 
-    if (!points_ || points_->GetReferenceCount() != 1 || points_->GetData()->GetReferenceCount() != 1 ||
-        points_->GetNumberOfPoints() != n) {
-      points_ = vtkSmartPointer<vtkPoints>::New();
-      points_->SetDataTypeToDouble();
-      points_->SetNumberOfPoints(n);
-    }
-    auto* coordinates = vtkDoubleArray::SafeDownCast(points_->GetData());
-    copy_rows(x, coordinates);
-    points_->Modified();
-    out->SetPoints(points_);
+    vtkPoints* points = vtkAnimKitKeptArrays::WritablePoints(points_, VTK_DOUBLE, nullptr, n);
+    copy_rows(x, vtkDoubleArray::SafeDownCast(points->GetData()));
+    out->SetPoints(points);
     if (scene.polys) out->SetPolys(scene.polys);
     if (scene.lines) out->SetLines(scene.lines);
 
     vtkPointData* pd = out->GetPointData();
     if (scene.input_point_data) pd->PassData(scene.input_point_data);
-    copy_rows(v, writable(velocity_, "Velocity", 3, n));
+    copy_rows(v, vtkAnimKitKeptArrays::Writable(velocity_, "Velocity", 3, n));
     pd->AddArray(velocity_);
     if (arrays.force) {
       force_scratch_.resize(n, 3);
       system.forces(st.t, x, v, force_scratch_);
-      copy_rows(force_scratch_, writable(force_, "Force", 3, n));
+      copy_rows(force_scratch_, vtkAnimKitKeptArrays::Writable(force_, "Force", 3, n));
       pd->AddArray(force_);
     }
     if (!pinned_ || pinned_->GetReferenceCount() != 1 || pinned_->GetNumberOfTuples() != n) {
@@ -756,8 +750,8 @@ public:
       else
         scene.diagnostics->triangles(x, strain_scratch_, density_scratch_, diagnostics_work_);
       vtkCellData* cd = out->GetCellData();
-      copy_values(strain_scratch_, writable(strain_, "Strain", 1, strain_scratch_.size()));
-      copy_values(density_scratch_, writable(density_, "EnergyDensity", 1, density_scratch_.size()));
+      copy_values(strain_scratch_, vtkAnimKitKeptArrays::Writable(strain_, "Strain", 1, strain_scratch_.size()));
+      copy_values(density_scratch_, vtkAnimKitKeptArrays::Writable(density_, "EnergyDensity", 1, density_scratch_.size()));
       cd->AddArray(strain_);
       cd->AddArray(density_);
     }
@@ -782,19 +776,6 @@ public:
   void reset() { *this = ClothOutput(); }
 
 private:
-  // `slot` resized to `tuples` tuples of `components` components and named `name`: the kept array
-  // when only this object holds it, else a new one (which replaces it in `slot`).
-  static vtkDoubleArray* writable(vtkSmartPointer<vtkDoubleArray>& slot, const char* name,
-                                  int components, vtkIdType tuples) {
-    if (!slot || slot->GetReferenceCount() != 1 || slot->GetNumberOfComponents() != components) {
-      slot = vtkSmartPointer<vtkDoubleArray>::New();
-      slot->SetName(name);
-      slot->SetNumberOfComponents(components);
-    }
-    if (slot->GetNumberOfTuples() != tuples) slot->SetNumberOfTuples(tuples);
-    return slot;
-  }
-
   // Row i of m (#V by 3, column-major) to tuple i of `a` (interleaved); marks `a` modified.
   static void copy_rows(Eigen::Ref<const Points> m, vtkDoubleArray* a) {
     const Eigen::Index n = m.rows();
