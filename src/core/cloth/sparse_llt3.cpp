@@ -66,7 +66,6 @@ void symbolic(const SparseMatrix& A, std::vector<int>& parent, std::vector<long>
   }
 }
 
-// Fill-reducing ordering: order[k] = the original row at position k.
 #ifdef ANIMKIT_HAVE_CHOLMOD
 // CHOLMOD's view (no copy) of the lower triangle of the symmetric A, kept in `lower`.
 cholmod_sparse lower_view(const SparseMatrix& A, SparseMatrix& lower) {
@@ -88,6 +87,7 @@ cholmod_sparse lower_view(const SparseMatrix& A, SparseMatrix& lower) {
 }
 #endif
 
+// Fill-reducing ordering: order[k] = the original row at position k.
 std::vector<int> fill_reducing(const SparseMatrix& A, SparseOrdering ordering) {
   const int n = static_cast<int>(A.cols());
   std::vector<int> order(static_cast<std::size_t>(n));
@@ -404,26 +404,14 @@ void SparseLLT3::compute(const SparseMatrix& A, SparseOrdering ordering, SparseF
 #ifdef ANIMKIT_HAVE_CHOLMOD
     cholmod_common c;
     cholmod_start(&c);
-  c.print = 0;  // solvers never print: failures come back as animkit::Error
+    c.print = 0;  // solvers never print: failures come back as animkit::Error
     c.nmethods = 1;
     c.method[0].ordering = CHOLMOD_NATURAL;
     c.postorder = 0;
     c.supernodal = CHOLMOD_SUPERNODAL;
     c.final_ll = 1;
-    SparseMatrix lower = B.triangularView<Eigen::Lower>();
-    lower.makeCompressed();
-    cholmod_sparse view{};
-    view.nrow = view.ncol = static_cast<std::size_t>(n);
-    view.nzmax = static_cast<std::size_t>(lower.nonZeros());
-    view.p = lower.outerIndexPtr();
-    view.i = lower.innerIndexPtr();
-    view.x = lower.valuePtr();
-    view.stype = -1;
-    view.itype = CHOLMOD_INT;
-    view.xtype = CHOLMOD_REAL;
-    view.dtype = CHOLMOD_DOUBLE;
-    view.sorted = 1;
-    view.packed = 1;
+    SparseMatrix lower;
+    cholmod_sparse view = lower_view(B, lower);
     cholmod_factor* F = cholmod_analyze(&view, &c);
     bool ok = F != nullptr && c.status == CHOLMOD_OK;
     ok = ok && cholmod_factorize(&view, F, &c) && c.status == CHOLMOD_OK && F->minor == F->n;

@@ -6,24 +6,17 @@
 #include <string>
 #include <vector>
 
+#include "../common/error_messages.h"
 #include "blendshape/blend_shapes.h"
 #include "common/error.h"
 
 using animkit::BlendShapes;
 using animkit::DeltaPrecision;
+using animkit::test::message_of;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
 namespace {
-
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const animkit::Error& e) {
-    return e.what();
-  }
-  return "(no animkit::Error thrown)";
-}
 
 /// Two points, three components: base and two targets small enough to blend by hand.
 struct Tiny {

@@ -10,6 +10,7 @@
 #include <string>
 #include <utility>
 
+#include "../common/error_messages.h"
 #include "cloth/builders.h"
 #include "common/error.h"
 
@@ -18,18 +19,7 @@ namespace {
 
 const std::string kMeshDir = std::string(ANIMKIT_DATA_DIR) + "/meshes/";
 
-// Runs `body`, expects an animkit::Error whose message contains every one of `parts`.
-template <typename Body>
-void expect_error(Body&& body, std::initializer_list<std::string> parts) {
-  try {
-    body();
-    ADD_FAILURE() << "expected animkit::Error";
-  } catch (const Error& e) {
-    const std::string message = e.what();
-    for (const std::string& part : parts)
-      EXPECT_NE(message.find(part), std::string::npos) << "message '" << message << "' lacks '" << part << "'";
-  }
-}
+using test::expect_error;
 
 int count_type(const Model& m, SpringType t) {
   return static_cast<int>(std::count(m.springs.type.begin(), m.springs.type.end(), t));

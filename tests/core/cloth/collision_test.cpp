@@ -9,6 +9,7 @@
 #include <random>
 #include <string>
 
+#include "../common/error_messages.h"
 #include "cloth/builders.h"
 #include "cloth/collision.h"
 #include "common/error.h"
@@ -18,17 +19,7 @@ namespace {
 
 const std::string kMeshDir = std::string(ANIMKIT_DATA_DIR) + "/meshes/";
 
-template <typename Body>
-void expect_error(Body&& body, std::initializer_list<std::string> parts) {
-  try {
-    body();
-    ADD_FAILURE() << "expected animkit::Error";
-  } catch (const Error& e) {
-    const std::string message = e.what();
-    for (const std::string& part : parts)
-      EXPECT_NE(message.find(part), std::string::npos) << "message '" << message << "' lacks '" << part << "'";
-  }
-}
+using test::expect_error;
 
 Vec3 random_unit(std::mt19937& rng) {
   std::normal_distribution<double> g;

@@ -102,15 +102,22 @@ TEST(ClothDiagnostics, TriangleStrainKeepsTheSignOfCompression) {
   EXPECT_GT(density.minCoeff(), 0.0);
 }
 
-TEST(ClothDiagnostics, UniformlyScaledGridMatchesTheClosedForm) {
+// The lecture grid (make_grid) of nx by ny vertices over width by height (m): undamped
+// structural, shear and bend springs of ks 300, 200 and 40 N/m.
+animkit::cloth::GridSpec grid_spec(int nx, int ny, double width, double height) {
   animkit::cloth::GridSpec spec;
-  spec.nx = 7;
-  spec.ny = 5;
-  spec.width = 1.2;
-  spec.height = 0.8;
+  spec.nx = nx;
+  spec.ny = ny;
+  spec.width = width;
+  spec.height = height;
   spec.springs.structural = {300.0, 0.0};
   spec.springs.shear = {200.0, 0.0};
   spec.springs.bend = {40.0, 0.0};
+  return spec;
+}
+
+TEST(ClothDiagnostics, UniformlyScaledGridMatchesTheClosedForm) {
+  const animkit::cloth::GridSpec spec = grid_spec(7, 5, 1.2, 0.8);
   const Model m = animkit::cloth::make_grid(spec);
   const ElementDiagnostics diag(m);
   const double stretch = 1.05;
@@ -139,15 +146,7 @@ struct RandomCloth {
 };
 
 RandomCloth random_cloth(unsigned seed) {
-  animkit::cloth::GridSpec spec;
-  spec.nx = 41;
-  spec.ny = 33;
-  spec.width = 1.0;
-  spec.height = 0.8;
-  spec.springs.structural = {300.0, 0.0};
-  spec.springs.shear = {200.0, 0.0};
-  spec.springs.bend = {40.0, 0.0};
-  RandomCloth c{animkit::cloth::make_grid(spec), {}};
+  RandomCloth c{animkit::cloth::make_grid(grid_spec(41, 33, 1.0, 0.8)), {}};
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> ks(10.0, 500.0), shift(-0.01, 0.01);
   for (double& k : c.model.springs.ks) k = ks(rng);

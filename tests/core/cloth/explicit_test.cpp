@@ -10,6 +10,7 @@
 
 #include "cloth/explicit_integrators.h"
 #include "cloth/simulator.h"
+#include "cloth_test_scenes.h"
 #include "hand_grid.h"
 #include "two_mass.h"
 
@@ -18,30 +19,12 @@ namespace {
 
 using test::TwoMass;
 using test::TwoMassSolution;
+using test::initial_state;
+using test::loglog_slope;
+using test::mechanical_energy;
 
 constexpr IntegratorType kExplicit[] = {IntegratorType::ExplicitEuler,
                                         IntegratorType::SymplecticEuler, IntegratorType::RK4};
-
-State initial_state(const Model& m) {
-  State s;
-  s.x = m.x0;
-  s.v = m.v0;
-  return s;
-}
-
-// Least-squares slope of log(err) against log(h).
-double loglog_slope(const std::vector<double>& h, const std::vector<double>& err) {
-  const double n = static_cast<double>(h.size());
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (std::size_t i = 0; i < h.size(); ++i) {
-    const double x = std::log(h[i]), y = std::log(err[i]);
-    sx += x;
-    sy += y;
-    sxx += x * x;
-    sxy += x * y;
-  }
-  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
-}
 
 // Largest position error of the two masses at time T after n steps of `type`.
 double two_mass_error(const TwoMass& p, IntegratorType type, double T, int n) {
@@ -53,13 +36,6 @@ double two_mass_error(const TwoMass& p, IntegratorType type, double T, int n) {
   for (int k = 0; k < n; ++k) integrator->step(system, s, h);
   const test::TwoMassState ref = TwoMassSolution(p).at(T);
   return std::max((s.x.row(0).transpose() - ref.p1).norm(), (s.x.row(1).transpose() - ref.p2).norm());
-}
-
-// Total mechanical energy (kinetic + springs + gravity) of a state.
-double mechanical_energy(const System& system, const State& s) {
-  double k = 0.0;
-  for (Eigen::Index i = 0; i < s.v.rows(); ++i) k += 0.5 * system.mass()[i] * s.v.row(i).squaredNorm();
-  return k + system.potentials(s.x).total();
 }
 
 TEST(ClothExplicit, TwoMassMatchesClosedFormAtSmallSteps) {
@@ -470,18 +446,12 @@ TEST(ClothExplicit, StepsEqualThePlainFormulasBitwise) {
   // A damped 64 x 40 grid (two vertex parts: tiles fused with the update, crossing springs) with
   // wind, air damping, one driven and one fixed pin, perturbed positions and random velocities;
   // 1 and 2 threads.
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
   test::HandGrid g;
   g.nx = 64;
   g.ny = 40;
   g.spacing = 0.025;
   g.kd = 0.01;
-  Model model = test::hand_grid(g);
-  for (Eigen::Index i = 0; i < model.x0.rows(); ++i) {
-    model.x0.row(i) += 0.003 * Eigen::RowVector3d(u(rng), u(rng), u(rng));
-    model.v0.row(i) << u(rng), u(rng), u(rng);
-  }
+  Model model = test::jittered_grid(g, 3, 0.003);
   const Vec3 start = model.x0.row(model.pinned[0]).transpose();
   model.pin_paths = {[=](double t) { return Vec3(start + Vec3(0.0, 0.0, 0.1 * std::sin(7.0 * t))); },
                      PinPath()};

@@ -12,6 +12,7 @@
 #include "cloth/forces.h"
 #include "cloth/kernels_runs.h"
 #include "common/error.h"
+#include "cloth_test_scenes.h"
 #include "hand_grid.h"
 
 namespace animkit::cloth {
@@ -69,24 +70,30 @@ TEST(ClothForces, SpringForcesMatchTheLectureFormula) {
   EXPECT_LT(f.colwise().sum().norm(), 1e-12 * f.cwiseAbs().sum());
 }
 
+// Central differences of a scalar function g of a #V by 3 array at `at`, #V by 3:
+// (g(at + eps e_id) - g(at - eps e_id)) / (2 eps) for every entry (i, d).
+template <typename G>
+Points central_gradient(const Points& at, G&& g, double eps = 1e-6) {
+  Points grad(at.rows(), 3);
+  for (Eigen::Index i = 0; i < at.rows(); ++i) {
+    for (int d = 0; d < 3; ++d) {
+      Points plus = at, minus = at;
+      plus(i, d) += eps;
+      minus(i, d) -= eps;
+      grad(i, d) = (g(plus) - g(minus)) / (2 * eps);
+    }
+  }
+  return grad;
+}
+
 TEST(ClothForces, SpringForceIsMinusGradientOfPotential) {
   Model m = random_network(20, 60, 2);
   for (auto& kd : m.springs.kd) kd = 0.0;
   const System system(m, ForceField{Vec3(0.0, 0.0, -9.81)});
   Points f(m.x0.rows(), 3);
   system.forces(0.0, m.x0, Points::Zero(m.x0.rows(), 3), f);  // springs + gravity
-  const double eps = 1e-6;
-  double worst = 0.0;
-  for (Eigen::Index i = 0; i < m.x0.rows(); ++i) {
-    for (int d = 0; d < 3; ++d) {
-      Points xp = m.x0, xm = m.x0;
-      xp(i, d) += eps;
-      xm(i, d) -= eps;
-      const double grad = (system.potentials(xp).total() - system.potentials(xm).total()) / (2 * eps);
-      worst = std::max(worst, std::abs(f(i, d) + grad));
-    }
-  }
-  EXPECT_LT(worst, 1e-6 * f.cwiseAbs().maxCoeff());
+  const Points grad = central_gradient(m.x0, [&](const Points& x) { return system.potentials(x).total(); });
+  EXPECT_LT((f + grad).cwiseAbs().maxCoeff(), 1e-6 * f.cwiseAbs().maxCoeff());
 }
 
 TEST(ClothForces, DampingForceIsMinusGradientOfRayleighFunction) {
@@ -101,19 +108,9 @@ TEST(ClothForces, DampingForceIsMinusGradientOfRayleighFunction) {
   system.forces(0.0, m.x0, m.v0, f_v);
   system.forces(0.0, m.x0, zero, f_0);
   const Points damping = f_v - f_0;
-  const double eps = 1e-6;
-  double worst = 0.0;
-  for (Eigen::Index i = 0; i < m.x0.rows(); ++i) {
-    for (int d = 0; d < 3; ++d) {
-      Points vp = m.v0, vm = m.v0;
-      vp(i, d) += eps;
-      vm(i, d) -= eps;
-      const double grad =
-          0.5 * (system.dissipation_rate(m.x0, vp) - system.dissipation_rate(m.x0, vm)) / (2 * eps);
-      worst = std::max(worst, std::abs(damping(i, d) + grad));
-    }
-  }
-  EXPECT_LT(worst, 1e-6 * damping.cwiseAbs().maxCoeff());
+  const Points grad =
+      central_gradient(m.v0, [&](const Points& v) { return 0.5 * system.dissipation_rate(m.x0, v); });
+  EXPECT_LT((damping + grad).cwiseAbs().maxCoeff(), 1e-6 * damping.cwiseAbs().maxCoeff());
   const double power = (damping.array() * m.v0.array()).sum();
   EXPECT_NEAR(system.dissipation_rate(m.x0, m.v0), -power, 1e-12 * std::abs(power));
   EXPECT_GT(system.dissipation_rate(m.x0, m.v0), 0.0);
@@ -439,19 +436,12 @@ TEST(ClothForces, KernelMatchesLectureSpringOnIrregularNetwork) {
 // A hand grid of nx by ny vertices (structural, shear and bend springs, damped) with perturbed
 // positions and random velocities.
 Model perturbed_grid(int nx, int ny, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
   test::HandGrid g;
   g.nx = nx;
   g.ny = ny;
   g.spacing = 0.05;
   g.kd = 0.3;
-  Model m = test::hand_grid(g);
-  for (Eigen::Index i = 0; i < m.x0.rows(); ++i) {
-    m.x0.row(i) += 0.01 * Eigen::RowVector3d(u(rng), u(rng), u(rng));
-    m.v0.row(i) << u(rng), u(rng), u(rng);
-  }
-  return m;
+  return test::jittered_grid(g, seed, 0.01);
 }
 
 // Largest |f_i - ref_i| / scale_i over vertices, scale_i = sum of |spring force| at i (long-double

@@ -3,17 +3,21 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 #include <vector>
 
 #include "cloth/implicit_euler.h"
 #include "cloth/integrator.h"
 #include "common/error.h"
+#include "cloth_test_scenes.h"
 #include "hand_grid.h"
 #include "two_mass.h"
 
 namespace animkit::cloth {
 namespace {
+
+using test::initial_state;
+using test::loglog_slope;
+using test::mechanical_energy;
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -38,27 +42,6 @@ const char* name(ImplicitSolve s) {
 const ImplicitSolve kAllSolves[] = {ImplicitSolve::BaraffWitkinCG, ImplicitSolve::BaraffWitkinDirect,
                                     ImplicitSolve::Newton};
 
-State initial_state(const Model& m) {
-  State s;
-  s.x = m.x0;
-  s.v = m.v0;
-  return s;
-}
-
-// Least-squares slope of log(e) against log(h).
-double slope(const std::vector<double>& h, const std::vector<double>& e) {
-  const std::size_t n = h.size();
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double x = std::log(h[i]), y = std::log(e[i]);
-    sx += x;
-    sy += y;
-    sxx += x * x;
-    sxy += x * y;
-  }
-  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
-}
-
 TEST(ClothImplicitEuler, FirstOrderOnTheTwoMassExercise) {
   test::TwoMass p;  // m1 = 1, m2 = 2, ks = 50, kd = 0.5, l0 = 1, stretched to 1.3
   p.v1 = Vec3(0.4, 0.0, 0.0);
@@ -82,7 +65,7 @@ TEST(ClothImplicitEuler, FirstOrderOnTheTwoMassExercise) {
       errors.push_back(std::max((s.x.row(0).transpose() - ref.p1).norm(),
                                 (s.x.row(1).transpose() - ref.p2).norm()));
     }
-    const double order = slope(hs, errors);
+    const double order = loglog_slope(hs, errors);
     EXPECT_GT(order, 0.9) << name(solve);
     EXPECT_LT(order, 1.1) << name(solve);
     EXPECT_LT(errors.back(), 5e-3) << name(solve);
@@ -93,21 +76,10 @@ TEST(ClothImplicitEuler, FirstOrderOnTheTwoMassExercise) {
 // with omega = sqrt(ks/m). Backward Euler maps (omega u, v) by a scaled rotation, so the energy
 // 1/2 m v^2 + 1/2 ks u^2 falls by exactly 1 / (1 + (omega h)^2) per step.
 TEST(ClothImplicitEuler, StableAndExactlyDissipativeFarBeyondTheExplicitBound) {
-  Model m;
-  m.x0.resize(2, 3);
-  m.x0 << 0, 0, 0, 1.5, 0, 0;
-  m.v0 = Points::Zero(2, 3);
-  m.v0(1, 0) = 2.0;
-  m.mass.resize(2);
-  m.mass << 1.0, 1.0;
-  m.springs.add(0, 1, 1.0, 100.0, 0.0, SpringType::Structural);
-  m.pinned = {0};
+  const Model m = test::pinned_spring_oscillator();
   const System sys(m, ForceField{Vec3::Zero()});
   const double omega = 10.0, h = 1.0;  // omega h = 10
-  auto energy = [&](const State& s) {
-    const double u = (s.x.row(1) - s.x.row(0)).norm() - 1.0;
-    return 0.5 * s.v.row(1).squaredNorm() + 0.5 * 100.0 * u * u;
-  };
+  const auto energy = test::pinned_spring_energy;
   for (ImplicitSolve solve : kAllSolves) {
     auto integrator = make_implicit_euler(options_for(solve));
     State s = initial_state(m);
@@ -124,33 +96,8 @@ TEST(ClothImplicitEuler, StableAndExactlyDissipativeFarBeyondTheExplicitBound) {
   }
 }
 
-Model perturbed_grid(double kd, unsigned seed, double amplitude) {
-  test::HandGrid g;
-  g.nx = 5;
-  g.ny = 5;
-  g.kd = kd;
-  Model m = test::hand_grid(g);
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> U(-1.0, 1.0);
-  for (Eigen::Index i = 0; i < m.x0.rows(); ++i) {
-    for (int d = 0; d < 3; ++d) {
-      m.x0(i, d) += amplitude * g.spacing * U(rng);
-      m.v0(i, d) = 0.5 * U(rng);
-    }
-  }
-  for (int p : m.pinned) m.v0.row(p).setZero();
-  return m;
-}
-
-// Mechanical energy: kinetic + spring + gravitational potential (no damping in the model).
-double mechanical_energy(const System& sys, const State& s) {
-  double kinetic = 0.0;
-  for (Eigen::Index i = 0; i < s.v.rows(); ++i) kinetic += 0.5 * sys.mass()[i] * s.v.row(i).squaredNorm();
-  return kinetic + sys.potentials(s.x).total();
-}
-
 TEST(ClothImplicitEuler, StiffGridStaysBoundedAndLosesEnergyAtLargeSteps) {
-  Model m = perturbed_grid(0.0, 11, 0.2);
+  Model m = test::perturbed_grid_5x5(0.0, 11, 0.2);
   // 25 vertices of 1/25 kg, ks = 500: omega = sqrt(ks/m) ~ 112 rad/s; h = 0.09 gives omega h ~ 10.
   const double h = 0.09;
   const System sys(m, ForceField{});
@@ -171,7 +118,7 @@ TEST(ClothImplicitEuler, StiffGridStaysBoundedAndLosesEnergyAtLargeSteps) {
 }
 
 TEST(ClothImplicitEuler, DrivenPinsFollowTheirPathExactly) {
-  Model m = perturbed_grid(0.5, 3, 0.05);
+  Model m = test::perturbed_grid_5x5(0.5, 3, 0.05);
   const Vec3 start = m.x0.row(m.pinned[0]).transpose();
   m.pin_paths.resize(m.pinned.size());
   m.pin_paths[0] = [start](double t) {
@@ -194,7 +141,7 @@ TEST(ClothImplicitEuler, DrivenPinsFollowTheirPathExactly) {
 // grid is pre-tensioned (rest lengths 0.9 of the initial lengths) so that no spring is compressed
 // and the definiteness fix of the linearized system is inactive.
 TEST(ClothImplicitEuler, LinearizedStepApproachesNewtonAsHShrinks) {
-  Model m = perturbed_grid(0.0, 7, 0.02);
+  Model m = test::perturbed_grid_5x5(0.0, 7, 0.02);
   for (double& r : m.springs.rest_length) r *= 0.9;
   const System sys(m, ForceField{});
   std::vector<double> hs, dx, dvs;
@@ -210,12 +157,12 @@ TEST(ClothImplicitEuler, LinearizedStepApproachesNewtonAsHShrinks) {
     dx.push_back((a.x - b.x).norm());
     dvs.push_back((a.v - b.v).norm());
   }
-  EXPECT_NEAR(slope(hs, dvs), 3.0, 0.3);
-  EXPECT_NEAR(slope(hs, dx), 4.0, 0.3);
+  EXPECT_NEAR(loglog_slope(hs, dvs), 3.0, 0.3);
+  EXPECT_NEAR(loglog_slope(hs, dx), 4.0, 0.3);
 }
 
 TEST(ClothImplicitEuler, ConjugateGradientsMatchTheDirectSolve) {
-  const Model m = perturbed_grid(0.3, 5, 0.1);
+  const Model m = test::perturbed_grid_5x5(0.3, 5, 0.1);
   ForceField field;
   field.air_damping = 0.2;
   field.wind = Vec3(2.0, 0.0, 1.0);
@@ -242,7 +189,7 @@ TEST(ClothImplicitEuler, ConjugateGradientsMatchTheDirectSolve) {
 // Newton converges quadratically to the backward Euler equations, damping and wind included:
 // x1 = x0 + h v1, M (v1 - v0) = h f(x1, v1, t + h), checked with System::forces.
 TEST(ClothImplicitEuler, NewtonSolvesTheBackwardEulerEquations) {
-  const Model m = perturbed_grid(0.8, 9, 0.2);
+  const Model m = test::perturbed_grid_5x5(0.8, 9, 0.2);
   ForceField field;
   field.air_damping = 0.3;
   field.wind = Vec3(1.0, 2.0, 3.0);
@@ -281,7 +228,7 @@ TEST(ClothImplicitEuler, NewtonSolvesTheBackwardEulerEquations) {
 }
 
 TEST(ClothImplicitEuler, EveryVertexPinned) {
-  Model m = perturbed_grid(0.0, 3, 0.1);
+  Model m = test::perturbed_grid_5x5(0.0, 3, 0.1);
   m.pinned.clear();
   for (int i = 0; i < m.num_vertices(); ++i) m.pinned.push_back(i);
   const System sys(m, ForceField{});
@@ -296,7 +243,7 @@ TEST(ClothImplicitEuler, EveryVertexPinned) {
 }
 
 TEST(ClothImplicitEuler, RejectsBadInput) {
-  const Model m = perturbed_grid(0.0, 1, 0.0);
+  const Model m = test::perturbed_grid_5x5(0.0, 1, 0.0);
   const System sys(m, ForceField{});
   auto integrator = make_implicit_euler(options_for(ImplicitSolve::Newton));
   State s = initial_state(m);

@@ -14,38 +14,17 @@
 #include "cloth/local_global.h"
 #include "cloth/sparse_llt3.h"
 #include "common/error.h"
+#include "cloth_test_scenes.h"
 #include "hand_grid.h"
 #include "two_mass.h"
 
 namespace animkit::cloth {
 namespace {
 
+using test::initial_state;
+using test::loglog_slope;
+
 constexpr double kPi = 3.14159265358979323846;
-
-State initial_state(const Model& m) {
-  State s;
-  s.x = m.x0;
-  s.v = m.v0;
-  return s;
-}
-
-Model perturbed_grid(double kd, unsigned seed, double amplitude) {
-  test::HandGrid g;
-  g.nx = 5;
-  g.ny = 5;
-  g.kd = kd;
-  Model m = test::hand_grid(g);
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> U(-1.0, 1.0);
-  for (Eigen::Index i = 0; i < m.x0.rows(); ++i) {
-    for (int d = 0; d < 3; ++d) {
-      m.x0(i, d) += amplitude * g.spacing * U(rng);
-      m.v0(i, d) = 0.5 * U(rng);
-    }
-  }
-  for (int p : m.pinned) m.v0.row(p).setZero();
-  return m;
-}
 
 IntegratorOptions lg_options(int iterations, double tolerance) {
   IntegratorOptions o;
@@ -54,23 +33,10 @@ IntegratorOptions lg_options(int iterations, double tolerance) {
   return o;
 }
 
-double slope(const std::vector<double>& h, const std::vector<double>& e) {
-  const std::size_t n = h.size();
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double x = std::log(h[i]), y = std::log(e[i]);
-    sx += x;
-    sy += y;
-    sxx += x * x;
-    sxy += x * y;
-  }
-  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
-}
-
 // Without spring damping both solve the same backward Euler step (air damping is implicit in
 // both): x1 agrees to 1e-9 relative to the step's displacement |x1 - x0|.
 TEST(ClothLocalGlobal, ConvergesToNewtonsBackwardEulerStep) {
-  const Model m = perturbed_grid(0.0, 21, 0.2);
+  const Model m = test::perturbed_grid_5x5(0.0, 21, 0.2);
   for (double air : {0.0, 0.8}) {
     ForceField field;
     field.air_damping = air;
@@ -99,7 +65,7 @@ TEST(ClothLocalGlobal, ConvergesToNewtonsBackwardEulerStep) {
 // g(x) = 1/2 sum_free m |x - y|^2 + h^2 (E_spring(x) - sum_free m g.x), evaluated with
 // System::potentials; and g never increases over the iterations.
 TEST(ClothLocalGlobal, ObjectiveMatchesIndependentEvaluationAndDecreasesMonotonically) {
-  const Model m = perturbed_grid(0.0, 4, 0.3);
+  const Model m = test::perturbed_grid_5x5(0.0, 4, 0.3);
   const System sys(m, ForceField{});
   const double h = 1.0 / 30;
   LocalGlobalIntegrator lg(lg_options(10, 0.0));
@@ -132,7 +98,7 @@ TEST(ClothLocalGlobal, ObjectiveMatchesIndependentEvaluationAndDecreasesMonotoni
 }
 
 TEST(ClothLocalGlobal, StopsAtTheObjectiveTolerance) {
-  const Model m = perturbed_grid(0.0, 8, 0.1);
+  const Model m = test::perturbed_grid_5x5(0.0, 8, 0.1);
   const System sys(m, ForceField{});
   LocalGlobalIntegrator lg(lg_options(1000, 1e-6));
   State s = initial_state(m);
@@ -148,7 +114,7 @@ TEST(ClothLocalGlobal, StopsAtTheObjectiveTolerance) {
 }
 
 TEST(ClothLocalGlobal, RefactorizesOnlyWhenTheMatrixChanges) {
-  Model m = perturbed_grid(0.0, 2, 0.1);
+  Model m = test::perturbed_grid_5x5(0.0, 2, 0.1);
   LocalGlobalIntegrator lg(lg_options(5, 0.0));
   State s = initial_state(m);
   {
@@ -191,7 +157,7 @@ TEST(ClothLocalGlobal, RefactorizesOnlyWhenTheMatrixChanges) {
 }
 
 TEST(ClothLocalGlobal, PinnedVerticesAreExact) {
-  Model m = perturbed_grid(0.4, 3, 0.1);
+  Model m = test::perturbed_grid_5x5(0.4, 3, 0.1);
   const Vec3 start = m.x0.row(m.pinned[1]).transpose();
   m.pin_paths.resize(m.pinned.size());
   m.pin_paths[1] = [start](double t) {
@@ -212,7 +178,7 @@ TEST(ClothLocalGlobal, PinnedVerticesAreExact) {
 }
 
 TEST(ClothLocalGlobal, EveryVertexPinned) {
-  Model m = perturbed_grid(0.0, 3, 0.1);
+  Model m = test::perturbed_grid_5x5(0.0, 3, 0.1);
   m.pinned.clear();
   for (int i = 0; i < m.num_vertices(); ++i) m.pinned.push_back(i);
   const System sys(m, ForceField{});
@@ -227,20 +193,9 @@ TEST(ClothLocalGlobal, EveryVertexPinned) {
 // 1 + (omega h)^2 per step; the local step is exact here (the spring keeps its direction), so the
 // converged local/global step reproduces it at omega h = 10.
 TEST(ClothLocalGlobal, ExactBackwardEulerDecayFarBeyondTheExplicitBound) {
-  Model m;
-  m.x0.resize(2, 3);
-  m.x0 << 0, 0, 0, 1.5, 0, 0;
-  m.v0 = Points::Zero(2, 3);
-  m.v0(1, 0) = 2.0;
-  m.mass.resize(2);
-  m.mass << 1.0, 1.0;
-  m.springs.add(0, 1, 1.0, 100.0, 0.0, SpringType::Structural);
-  m.pinned = {0};
+  const Model m = test::pinned_spring_oscillator();
   const System sys(m, ForceField{Vec3::Zero()});
-  auto energy = [&](const State& s) {
-    const double u = (s.x.row(1) - s.x.row(0)).norm() - 1.0;
-    return 0.5 * s.v.row(1).squaredNorm() + 0.5 * 100.0 * u * u;
-  };
+  const auto energy = test::pinned_spring_energy;
   LocalGlobalIntegrator lg(lg_options(10, 1e-14));
   State s = initial_state(m);
   for (int k = 0; k < 4; ++k) {
@@ -269,7 +224,7 @@ TEST(ClothLocalGlobal, FirstOrderOnTheDampedTwoMassExercise) {
     errors.push_back(std::max((s.x.row(0).transpose() - ref.p1).norm(),
                               (s.x.row(1).transpose() - ref.p2).norm()));
   }
-  const double order = slope(hs, errors);
+  const double order = loglog_slope(hs, errors);
   EXPECT_GT(order, 0.9);
   EXPECT_LT(order, 1.1);
 }
@@ -594,7 +549,7 @@ TEST(ClothLocalGlobal, RejectsBadInput) {
   EXPECT_THROW(make_local_global(lg_options(0, 0.0)), Error);
   EXPECT_THROW(make_local_global(lg_options(10, -1.0)), Error);
   EXPECT_THROW(make_local_global(lg_options(10, std::nan(""))), Error);
-  const Model m = perturbed_grid(0.0, 1, 0.0);
+  const Model m = test::perturbed_grid_5x5(0.0, 1, 0.0);
   const System sys(m, ForceField{});
   auto lg = make_local_global(lg_options(10, 0.0));
   EXPECT_EQ(lg->type(), IntegratorType::LocalGlobal);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "../common/error_messages.h"
 #include "common/error.h"
 #include "keyframe/key_blend.h"
 #include "keyframe/tangents.h"
@@ -13,6 +14,7 @@ using animkit::Extrapolation;
 using animkit::Interpolation;
 using animkit::KeyBlendOptions;
 using animkit::TCB;
+using animkit::test::message_of;
 
 TEST(KeyframeKeyBlend, MatchesKeyframeTrackForEveryMode) {
   Eigen::VectorXd times(5);
@@ -88,26 +90,18 @@ TEST(KeyframeKeyBlend, BadInputIsNamed) {
   Eigen::MatrixXd values = Eigen::MatrixXd::Zero(3, 2);
   Eigen::VectorXd out(2);
   KeyBlendOptions options;
-  auto message = [&](auto&& f) -> std::string {
-    try {
-      f();
-    } catch (const animkit::Error& e) {
-      return e.what();
-    }
-    return "no error";
-  };
-  EXPECT_NE(message([&] { animkit::interpolate_keys(times, values, options, 0.5, out); })
+  EXPECT_NE(message_of([&] { animkit::interpolate_keys(times, values, options, 0.5, out); })
                 .find("key 2 at t = 1 is not after key 1 at t = 2"),
             std::string::npos);
   times << 0.0, 1.0, 2.0;
   options.mode = Interpolation::Hermite;
-  EXPECT_NE(message([&] { animkit::key_blend(times, options, 0.5); }).find("Hermite"),
+  EXPECT_NE(message_of([&] { animkit::key_blend(times, options, 0.5); }).find("Hermite"),
             std::string::npos);
   options.mode = Interpolation::Linear;
-  EXPECT_NE(message([&] { animkit::key_blend(times, options, std::nan("")); }).find("NaN"),
+  EXPECT_NE(message_of([&] { animkit::key_blend(times, options, std::nan("")); }).find("NaN"),
             std::string::npos);
   Eigen::VectorXd wrong(3);
-  EXPECT_NE(message([&] { animkit::interpolate_keys(times, values, options, 0.5, wrong); })
+  EXPECT_NE(message_of([&] { animkit::interpolate_keys(times, values, options, 0.5, wrong); })
                 .find("output has 3"),
             std::string::npos);
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "../common/error_messages.h"
 #include "common/error.h"
 #include "keyframe/quaternion_track.h"
 
@@ -13,6 +14,7 @@ using animkit::Quat;
 using animkit::QuaternionTrack;
 using animkit::RotationInterpolation;
 using animkit::Vec3;
+using animkit::test::message_of;
 
 namespace {
 
@@ -168,23 +170,15 @@ TEST(QuaternionTrack, BatchMatchesSingle) {
 TEST(QuaternionTrack, BadInputIsNamed) {
   QuaternionTrack track;
   track.add_key(0.0, Quat::Identity());
-  auto message = [&](auto&& f) -> std::string {
-    try {
-      f();
-    } catch (const animkit::Error& e) {
-      return e.what();
-    }
-    return "no error";
-  };
-  EXPECT_NE(message([&] { track.add_key(1.0, Quat(0, 0, 0, 0)); }).find("key 1 quaternion"),
+  EXPECT_NE(message_of([&] { track.add_key(1.0, Quat(0, 0, 0, 0)); }).find("key 1 quaternion"),
             std::string::npos);
-  EXPECT_NE(message([&] { track.add_key(1.0, Quat(std::nan(""), 0, 0, 1)); }).find("norm"),
+  EXPECT_NE(message_of([&] { track.add_key(1.0, Quat(std::nan(""), 0, 0, 1)); }).find("norm"),
             std::string::npos);
-  EXPECT_NE(message([&] { track.add_key(0.0, Quat::Identity()); }).find("key 1 at t = 0 is not after key 0"),
+  EXPECT_NE(message_of([&] { track.add_key(0.0, Quat::Identity()); }).find("key 1 at t = 0 is not after key 0"),
             std::string::npos);
   Eigen::MatrixXd q(2, 3);
   q.setZero();
-  EXPECT_NE(message([&] { QuaternionTrack(Eigen::Vector2d(0, 1), q); }).find("3 columns"),
+  EXPECT_NE(message_of([&] { QuaternionTrack(Eigen::Vector2d(0, 1), q); }).find("3 columns"),
             std::string::npos);
-  EXPECT_NE(message([] { QuaternionTrack().evaluate(0.0); }).find("no keys"), std::string::npos);
+  EXPECT_NE(message_of([] { QuaternionTrack().evaluate(0.0); }).find("no keys"), std::string::npos);
 }

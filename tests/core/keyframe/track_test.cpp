@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/error_messages.h"
 #include "common/error.h"
 #include "keyframe/hermite.h"
 #include "keyframe/track.h"
@@ -15,6 +16,7 @@ using animkit::Extrapolation;
 using animkit::Interpolation;
 using animkit::KeyframeTrack;
 using animkit::TCB;
+using animkit::test::expect_error;
 
 namespace {
 
@@ -23,18 +25,6 @@ Eigen::VectorXd vec(std::initializer_list<double> v) {
   Eigen::Index i = 0;
   for (double x : v) out[i++] = x;
   return out;
-}
-
-/// Expects the message of the animkit::Error thrown by f to contain every one of `parts`.
-template <typename F>
-void expect_error(F&& f, std::initializer_list<std::string> parts) {
-  try {
-    f();
-    ADD_FAILURE() << "no animkit::Error thrown";
-  } catch (const animkit::Error& e) {
-    const std::string msg = e.what();
-    for (const auto& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << msg << " lacks " << p;
-  }
 }
 
 /// One-sided finite differences of a scalar track at t: left (from below) and right (from above).

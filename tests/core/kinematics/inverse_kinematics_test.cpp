@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "common/error.h"
 #include "kinematics/euler.h"
@@ -108,6 +109,26 @@ TEST(InverseKinematics, UnreachableTargetGivesStraightChainPointingAtIt) {
   }
 }
 
+/// Options of a limited solve that should converge: tolerance 1e-5, stalled after 2000 iterations
+/// without progress, at most 3000 iterations (20000 for the slower Jacobian transpose).
+IkOptions converging_options(IkMethod m, const std::vector<animkit::JointLimit>& limits) {
+  IkOptions o;
+  o.method = m;
+  o.limits = limits;
+  o.tolerance = 1e-5;
+  o.max_iterations = m == IkMethod::JacobianTranspose ? 20000 : 3000;
+  o.stall_iterations = 2000;
+  return o;
+}
+
+/// Expects every joint rotation of `pose` (solved by method m) to satisfy its limit in `limits`.
+void expect_within_limits(const Skeleton& s, const std::vector<animkit::JointLimit>& limits, const Pose& pose,
+                          IkMethod m) {
+  for (int j = 0; j < s.joint_count(); ++j)
+    EXPECT_TRUE(animkit::satisfies_joint_limit(limits[j], s.bind_rotations[j], pose.rotations[j]))
+        << animkit::ik_method_name(m) << " joint " << j;
+}
+
 TEST(InverseKinematics, EulerLimitsAreRespected) {
   const Skeleton s = chain(5, 0.4);
   std::vector<animkit::JointLimit> limits(s.joint_count(), animkit::JointLimit::euler(
@@ -119,17 +140,10 @@ TEST(InverseKinematics, EulerLimitsAreRespected) {
     std::uniform_real_distribution<double> u(-0.3, 0.3);
     for (int j = 1; j < 5; ++j)
       goal.rotations[j] = animkit::euler_to_quaternion(animkit::kEulerXYZ, Eigen::Vector3d(u(rng), u(rng), u(rng)));
-    IkOptions o;
-    o.method = m;
-    o.limits = limits;
-    o.tolerance = 1e-5;
-    o.max_iterations = m == IkMethod::JacobianTranspose ? 20000 : 3000;
-    o.stall_iterations = 2000;
+    const IkOptions o = converging_options(m, limits);
     const IkResult r = animkit::solve_ik(s, s.bind_pose(), {IkTarget{5, world_position(s, goal, 5)}}, o);
     EXPECT_EQ(r.status, IkStatus::Converged) << animkit::ik_method_name(m) << " error " << r.error;
-    for (int j = 0; j < s.joint_count(); ++j)
-      EXPECT_TRUE(animkit::satisfies_joint_limit(limits[j], s.bind_rotations[j], r.pose.rotations[j]))
-          << animkit::ik_method_name(m) << " joint " << j;
+    expect_within_limits(s, limits, r.pose, m);
   }
   // A target that needs more bend than the limits allow: the limits still hold, and the solver says
   // it did not converge. Without limits the same solve bends joints beyond them.
@@ -143,9 +157,7 @@ TEST(InverseKinematics, EulerLimitsAreRespected) {
     EXPECT_NE(r.status, IkStatus::Converged) << animkit::ik_method_name(m);
     EXPECT_TRUE(r.status == IkStatus::Stalled || r.status == IkStatus::MaxIterations);
     EXPECT_GT(r.error, 0.05);
-    for (int j = 0; j < s.joint_count(); ++j)
-      EXPECT_TRUE(animkit::satisfies_joint_limit(limits[j], s.bind_rotations[j], r.pose.rotations[j]))
-          << animkit::ik_method_name(m) << " joint " << j;
+    expect_within_limits(s, limits, r.pose, m);
     IkOptions free = o;
     free.limits.clear();
     free.max_iterations = 5000;
@@ -173,16 +185,9 @@ TEST(InverseKinematics, ConeLimitsAreRespected) {
   }
   const IkTarget t{4, world_position(s, goal, 4)};
   for (IkMethod m : kMethods) {
-    IkOptions o;
-    o.method = m;
-    o.limits = limits;
-    o.tolerance = 1e-5;
-    o.max_iterations = m == IkMethod::JacobianTranspose ? 20000 : 3000;
-    o.stall_iterations = 2000;
+    const IkOptions o = converging_options(m, limits);
     const IkResult r = animkit::solve_ik(s, s.bind_pose(), {t}, o);
-    for (int j = 0; j < s.joint_count(); ++j)
-      EXPECT_TRUE(animkit::satisfies_joint_limit(limits[j], s.bind_rotations[j], r.pose.rotations[j]))
-          << animkit::ik_method_name(m) << " joint " << j;
+    expect_within_limits(s, limits, r.pose, m);
     EXPECT_EQ(r.status, IkStatus::Converged) << animkit::ik_method_name(m) << " error " << r.error;
   }
 }

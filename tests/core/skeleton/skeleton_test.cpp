@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/error_messages.h"
 #include "common/error.h"
 
 namespace animkit {
@@ -19,14 +20,7 @@ Skeleton chain() {
   return s;
 }
 
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::message_of;
 
 TEST(SkeletonTest, BindWorldPositionsOfAStraightChain) {
   const Skeleton s = chain();

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/error_messages.h"
 #include "common/error.h"
 #include "skinning/bone_heat_weights.h"
 #include "skinning/bone_segments.h"
@@ -20,15 +21,7 @@ namespace animkit {
 namespace {
 
 using test::kPi;
-
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::message_of;
 
 // n by n grid on [0, 1]^2 (z = 0) with jittered interior vertices.
 test::TriMesh jittered_grid(int n, unsigned seed) {

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/error_messages.h"
 #include "common/error.h"
 #include "skinning_test_meshes.h"
 
@@ -13,15 +14,7 @@ namespace animkit {
 namespace {
 
 using test::kPi;
-
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::message_of;
 
 // A random rig: a random tree of `joints` joints, a random pose, random points and k random
 // influences per vertex (indices may repeat; weights positive, summing to one).
@@ -36,7 +29,6 @@ struct RandomRig {
 RandomRig random_rig(int joints, int vertices, int k, unsigned seed) {
   std::mt19937 gen(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::uniform_int_distribution<int> pick(0, joints - 1);
   RandomRig r;
   for (int j = 0; j < joints; ++j) {
     const int parent = j == 0 ? -1 : std::uniform_int_distribution<int>(0, j - 1)(gen);
@@ -48,17 +40,7 @@ RandomRig random_rig(int joints, int vertices, int k, unsigned seed) {
     r.pose.translations[j] += 0.3 * Vec3(u(gen), u(gen), u(gen));
   }
   r.points = Points::NullaryExpr(vertices, 3, [&]() { return 2.0 * u(gen); });
-  r.weights.indices = JointIndices(vertices, k);
-  r.weights.weights = JointWeights(vertices, k);
-  for (int i = 0; i < vertices; ++i) {
-    double sum = 0.0;
-    for (int s = 0; s < k; ++s) {
-      r.weights.indices(i, s) = pick(gen);
-      r.weights.weights(i, s) = 0.05 + (u(gen) + 1.0);
-      sum += r.weights.weights(i, s);
-    }
-    r.weights.weights.row(i) /= sum;
-  }
+  r.weights = test::random_skin_weights(gen, vertices, k, joints);
   r.m = skinning_transforms(r.skeleton.world_transforms(r.pose), r.skeleton.bind_world_transforms());
   return r;
 }

@@ -8,19 +8,13 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/error_messages.h"
 #include "common/error.h"
 
 namespace animkit {
 namespace {
 
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::message_of;
 
 SkinWeights two_influences(int n) {
   SkinWeights w;
