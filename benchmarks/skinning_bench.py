@@ -116,6 +116,9 @@ def skinning_matrices(skeleton_pd):
 
 
 CORE_CASES = {"core_set": "BM_BlendThenLbs100k", "core_keyed": "BM_KeyedBlendThenLbs100k"}
+# Per block of rig_keyed frames: [blend, skinning, RequestData] ms per frame (vtkRigAnimation's
+# GetLastRequestTimes).
+RIG_SPLIT = []
 PIPELINE_CASES = ("pipeline_set", "pipeline_keyed", "rig_keyed", "floor", "floor1")
 
 
@@ -282,7 +285,23 @@ def pipeline_cases(n, seed=2):
     # Joints without keys keep their bind transforms, so the rig's bone matrices are identities
     # (the LBS kernel's arithmetic does not depend on the values).
     check("rig_keyed", rig.GetOutput(), keyed_weights(0.37), skinning_matrices(rig.GetOutput(1)))
-    cases["rig_keyed"] = timed(keyed_step(rig))
+    rig_step = keyed_step(rig)
+
+    def rig_block(frames):
+        # The wall and CPU time of the block, and the rig's own split of its frames
+        # (GetLastRequestTimes: blend step, skinning step, whole RequestData; ms per frame).
+        split = [0.0, 0.0, 0.0]
+        t0, c0 = time.perf_counter(), time.process_time()
+        for _ in range(frames):
+            rig_step()
+            times = rig.GetLastRequestTimes()
+            for i in range(3):
+                split[i] += times[i]
+        wall_ms, cpu_ms = 1e3 * (time.perf_counter() - t0) / frames, 1e3 * (time.process_time() - c0) / frames
+        RIG_SPLIT.append([1e3 * x / frames for x in split])
+        return wall_ms, cpu_ms
+
+    cases["rig_keyed"] = rig_block
 
     # floor: two pass-through filters on the base mesh, the first modified every frame.
     first, second = vtkPassThrough(), vtkPassThrough()
@@ -405,6 +424,9 @@ def time_cases(out, cases, src, repeats, core_bench):
     for key in keys:
         out[key] = statistics.median(wall[key])
         out[key + "_cpu"] = statistics.median(cpu[key])
+    if RIG_SPLIT:
+        for i, name in enumerate(("rig_split_blend", "rig_split_skin", "rig_split_request")):
+            out[name] = statistics.median(b[i] for b in RIG_SPLIT)
     out["load_average_end"] = os.getloadavg()
     print(json.dumps(out))
 
@@ -519,6 +541,19 @@ def report(results, info, load_before, args):
                              t, "s" if t > 1 else "", r["pipeline_set"] - r["core_set"],
                              r["pipeline_keyed"] - r["core_keyed"], r["rig_keyed"] - r["core_keyed"], r["floor"],
                              r["floor1"], 0.1 * r["core_set"]))
+        lines.append("")
+    if "rig_split_request" in r1:
+        lines.append("vtkRigAnimation's own split of its frame (GetLastRequestTimes, median of the blocks' means, "
+                     "ms): blend step / skinning step / rest of RequestData (track evaluation, assembling the "
+                     "outputs) / outside RequestData (the executive's pass and the Python call):")
+        lines.append("")
+        lines.append("| | blend | skinning | rest of RequestData | outside RequestData | core alone (keyed) |")
+        lines.append("| --- | --- | --- | --- | --- | --- |")
+        for t, r in ((1, r1), (2, r2)):
+            lines.append("| %d thread%s | %.3f | %.3f | %.3f | %.3f | %.3f |" % (
+                t, "s" if t > 1 else "", r["rig_split_blend"], r["rig_split_skin"],
+                r["rig_split_request"] - r["rig_split_blend"] - r["rig_split_skin"],
+                r["rig_keyed"] - r["rig_split_request"], r["core_keyed"]))
         lines.append("")
     return "\n".join(lines)
 

@@ -38,7 +38,9 @@ struct WeightKey
   vtkMTimeType weightsTime = 0;
   vtkMTimeType pointDataTime = 0;
   vtkIdType points = -1;
-  std::vector<std::string> joints;
+  // The version of the skeleton's joint names (a new version each time they change), so that a
+  // frame does not copy and compare them.
+  unsigned long joints = 0;
   bool strict = false;
   int maxInfluences = 0;
 
@@ -50,7 +52,7 @@ struct WeightKey
   }
 };
 
-WeightKey MakeKey(vtkPointSet* mesh, const animkit::Skeleton& skeleton, bool strict, int maxInfluences)
+WeightKey MakeKey(vtkPointSet* mesh, unsigned long jointsVersion, bool strict, int maxInfluences)
 {
   WeightKey key;
   vtkPointData* pd = mesh->GetPointData();
@@ -61,7 +63,7 @@ WeightKey MakeKey(vtkPointSet* mesh, const animkit::Skeleton& skeleton, bool str
   // The dense form reads arrays named by the joints: any change of the point data counts.
   key.pointDataTime = (key.indices || key.weights) ? 0 : pd->GetMTime();
   key.points = mesh->GetNumberOfPoints();
-  key.joints = skeleton.joint_names;
+  key.joints = jointsVersion;
   key.strict = strict;
   key.maxInfluences = maxInfluences;
   return key;
@@ -185,6 +187,8 @@ struct vtkLinearBlendSkinning::Internals
   vtkPolyData* SkeletonData = nullptr;
   vtkMTimeType SkeletonTime = 0;
   animkit::Skeleton Skeleton;
+  std::vector<std::string> JointNames; // those of version JointsVersion
+  unsigned long JointsVersion = 0;
   animkit::Transforms Posed;
   animkit::Transforms Bind;
   animkit::Transforms M;
@@ -305,10 +309,15 @@ int vtkLinearBlendSkinning::SkinArrays(
     {
       impl.HasSkeleton = false;
       impl.Skeleton = animkit::vtkio::SkeletonFromPolyData(skeletonData);
+      if (impl.JointsVersion == 0 || impl.Skeleton.joint_names != impl.JointNames)
+      {
+        impl.JointNames = impl.Skeleton.joint_names;
+        ++impl.JointsVersion;
+      }
     }
     const animkit::Skeleton& skeleton = impl.Skeleton;
     const vtkIdType n = mesh->GetNumberOfPoints();
-    const WeightKey key = MakeKey(mesh, skeleton, this->StrictWeights != 0, this->MaximumInfluences);
+    const WeightKey key = MakeKey(mesh, impl.JointsVersion, this->StrictWeights != 0, this->MaximumInfluences);
     if (!impl.HasWeights || !(key == impl.Key))
     {
       impl.HasWeights = false;

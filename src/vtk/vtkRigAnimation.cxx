@@ -1,6 +1,7 @@
 #include "vtkRigAnimation.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <string>
@@ -179,7 +180,6 @@ struct vtkRigAnimation::Internals
   vtkMTimeType BlendTime = 0;
   bool SkinValid = false;
   vtkDataArray* SkinNormals = nullptr;
-  vtkMTimeType SkinPoseTime = 0;
   vtkMTimeType SkinTime = 0;
   std::vector<double> Evaluated;
   // The pose last written to Posed: an unchanged pose (a rig keyed in its blendshape weights only,
@@ -416,6 +416,10 @@ int vtkRigAnimation::RequestData(
     time = outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP());
   }
   Internals& impl = *this->Impl;
+  using Clock = std::chrono::steady_clock;
+  const auto seconds = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+  const Clock::time_point start = Clock::now();
+  this->LastRequestTimes[0] = this->LastRequestTimes[1] = this->LastRequestTimes[2] = 0.0;
   try
   {
     impl.Load(rig);
@@ -435,6 +439,7 @@ int vtkRigAnimation::RequestData(
       impl.PoseValid = false;
       animkit::vtkio::SkeletonToPolyData(impl.Skeleton, pose, impl.Posed);
       impl.Posed->Modified();
+      impl.SkinValid = false;
       impl.LastPose = pose;
       impl.PoseValid = true;
     }
@@ -464,6 +469,7 @@ int vtkRigAnimation::RequestData(
     {
       impl.BlendValid = false;
       impl.SkinValid = false;
+      const Clock::time_point t0 = Clock::now();
       if (!impl.Blend->BlendArrays(
             mesh, impl.TargetData.data(), static_cast<int>(impl.TargetData.size()), time, impl.Blended))
       {
@@ -472,6 +478,7 @@ int vtkRigAnimation::RequestData(
       }
       impl.BlendTime = impl.Blend->GetMTime();
       impl.BlendValid = true;
+      this->LastRequestTimes[0] = seconds(t0, Clock::now());
     }
     // What the skinning filter would read from the blendshape filter's output: the blended points,
     // and with ComputeNormals the normals (the recomputed ones when blending).
@@ -482,26 +489,23 @@ int vtkRigAnimation::RequestData(
     {
       normals = blends && impl.Blended.Normals ? impl.Blended.Normals : mesh->GetPointData()->GetNormals();
     }
-    if (!impl.SkinValid || impl.SkinNormals != normals || impl.SkinPoseTime != impl.Posed->GetMTime() ||
-      impl.SkinTime != impl.Skin->GetMTime())
+    if (!impl.SkinValid || impl.SkinNormals != normals || impl.SkinTime != impl.Skin->GetMTime())
     {
       impl.SkinValid = false;
+      const Clock::time_point t0 = Clock::now();
       if (!impl.Skin->SkinArrays(mesh, points, normals, impl.Posed, impl.Skinned))
       {
         vtkErrorMacro(<< impl.Errors.Message);
         return 0;
       }
       impl.SkinNormals = normals;
-      impl.SkinPoseTime = impl.Posed->GetMTime();
       impl.SkinTime = impl.Skin->GetMTime();
       impl.SkinValid = true;
+      this->LastRequestTimes[1] = seconds(t0, Clock::now());
     }
     // The output: the bind mesh's structure and arrays, the blended arrays in place of theirs, then
     // the skinned points and normals (what the two filters in a pipeline give).
-    output->CopyStructure(mesh);
-    output->GetPointData()->PassData(mesh->GetPointData());
-    output->GetCellData()->PassData(mesh->GetCellData());
-    output->GetFieldData()->PassData(mesh->GetFieldData());
+    output->ShallowCopy(mesh);
     if (blends)
     {
       vtkBlendShapeFilter::AddBlendedArrays(impl.Blended, output);
@@ -518,6 +522,7 @@ int vtkRigAnimation::RequestData(
   }
   output->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(), time);
   skeletonOut->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(), time);
+  this->LastRequestTimes[2] = seconds(start, Clock::now());
   return 1;
 }
 

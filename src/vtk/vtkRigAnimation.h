@@ -11,9 +11,11 @@
  *     translation offsets): LocalRotation_j(t) = BindLocalRotation_j q_j(t),
  *     LocalTranslation_j(t) = BindLocalTranslation_j + d_j(t) (joints without keys keep the bind);
  *  3. skins the blended mesh as vtkLinearBlendSkinning does (LBS or DQS) by that pose.
- * Steps 1 and 3 are the public filters' own computation (vtkBlendShapeFilter::ExecuteBlend,
- * vtkLinearBlendSkinning::ExecuteSkinning) called directly on filter objects this filter holds,
- * with no internal pipeline: outputs, arrays and error messages are those of the two filters.
+ * Steps 1 and 3 are the public filters' own computation (vtkBlendShapeFilter::BlendArrays,
+ * vtkLinearBlendSkinning::SkinArrays, the steps of their RequestData) called directly on filter
+ * objects this filter holds, with no internal pipeline and no intermediate mesh: the blended arrays
+ * feed the skinning, and the output is assembled once. Outputs, arrays and error messages are those
+ * of the two filters in a pipeline.
  *
  * Outputs: port 0, the animated mesh (vtkPolyData); port 1, the posed skeleton (vtkPolyData).
  * Time: TIME_RANGE is the keys' time span (merged with the input's), TIME_STEPS its samples at
@@ -22,7 +24,8 @@
  * Errors (vtkErrorMacro, empty outputs, return 0): a missing block, a key naming an unknown joint
  * or target index, bad weights; messages name the block, array, joint or key.
  *
- * Cost per frame: one executive pass (this filter's) on top of the blend and the skinning. The
+ * Cost per frame: one executive pass (this filter's) and one shallow copy of the bind mesh and of
+ * the posed skeleton on top of the blend and the skinning (GetLastRequestTimes splits it). The
  * skinning step reuses its bone matrices while the evaluated pose is unchanged, the blend is kept
  * while the evaluated weights are unchanged, and the skinned mesh while neither changed. Outside
  * ParaView the filter, like the two filters, runs under a vtkStreamingDemandDrivenPipeline (the
@@ -69,6 +72,12 @@ public:
   double GetEvaluatedWeight(int index);
   ///@}
 
+  /// Wall-clock seconds of the last RequestData: { blend step, skinning step, the whole
+  /// RequestData } (a step reused from the frame before counts 0): the rest of the third is this
+  /// filter's own work (track evaluation, assembling the outputs), and the executive's pass comes on
+  /// top of it.
+  vtkGetVector3Macro(LastRequestTimes, double);
+
 protected:
   vtkRigAnimation();
   ~vtkRigAnimation() override;
@@ -81,6 +90,7 @@ protected:
   int SkinningMethod = 0;
   vtkTypeBool ComputeNormals = 1;
   double FramesPerSecond = 24.0;
+  double LastRequestTimes[3] = { 0.0, 0.0, 0.0 };
 
 private:
   vtkRigAnimation(const vtkRigAnimation&) = delete;
