@@ -113,30 +113,10 @@ vtkStandardNewMacro(vtkMassSpringAnalysis);
 
 vtkMassSpringAnalysis::vtkMassSpringAnalysis()
   : ImplicitSolver(0)
-  , Iterations(10)
-  , Tolerance(1e-10)
   , CGMaxIterations(1000)
   , EnergyGrowthLimit(1e3)
   , EnergyLossLimit(1e3)
   , StrainLimit(10.0)
-  , StructuralStiffness(1000.0)
-  , ShearStiffness(1000.0)
-  , BendStiffness(100.0)
-  , StructuralDamping(0.0)
-  , ShearDamping(0.0)
-  , BendDamping(0.0)
-  , RestLengthScale(1.0)
-  , Mass(1.0)
-  , Gravity{ 0.0, 0.0, -9.81 }
-  , Wind{ 0.0, 0.0, 0.0 }
-  , AirDensity(1.2)
-  , DragCoefficient(1.0)
-  , LiftCoefficient(0.0)
-  , AirDamping(0.0)
-  , Resolution{ 20, 20 }
-  , Size{ 1.0, 1.0 }
-  , Origin{ 0.0, 0.0, 0.0 }
-  , Pins(1)
   , Internals(new vtkInternals)
 {
   this->Internals->CaseStatus = "";
@@ -166,32 +146,6 @@ void vtkMassSpringAnalysis::SetVelocityPerturbation(vtkDataArray* velocities)
   if (this->Internals->Perturbation != velocities)
   {
     this->Internals->Perturbation = velocities;
-    this->Modified();
-  }
-}
-
-void vtkMassSpringAnalysis::SetResolution(int nx, int ny)
-{
-  nx = std::min(std::max(nx, 2), 10000);
-  ny = std::min(std::max(ny, 2), 10000);
-  if (this->Resolution[0] != nx || this->Resolution[1] != ny)
-  {
-    this->Resolution[0] = nx;
-    this->Resolution[1] = ny;
-    this->Modified();
-  }
-}
-
-void vtkMassSpringAnalysis::SetSize(double width, double height)
-{
-  // NaN is kept (and reported when the scene is built), other values are clamped.
-  auto clamp = [](double v) { return std::isnan(v) ? v : std::min(std::max(v, 0.0), 1e6); };
-  width = clamp(width);
-  height = clamp(height);
-  if (!(this->Size[0] == width && this->Size[1] == height))
-  {
-    this->Size[0] = width;
-    this->Size[1] = height;
     this->Modified();
   }
 }
@@ -709,29 +663,9 @@ void vtkMassSpringAnalysis::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Input: " << (this->Internals->Input ? "polydata" : "grid") << "\n";
   os << indent << "ImplicitSolver: " << this->ImplicitSolver << "\n";
-  os << indent << "Iterations: " << this->Iterations << "\n";
-  os << indent << "Tolerance: " << this->Tolerance << "\n";
   os << indent << "CGMaxIterations: " << this->CGMaxIterations << "\n";
   os << indent << "EnergyGrowthLimit: " << this->EnergyGrowthLimit << "\n";
   os << indent << "EnergyLossLimit: " << this->EnergyLossLimit << "\n";
   os << indent << "StrainLimit: " << this->StrainLimit << "\n";
-  os << indent << "Stiffness (structural, shear, bend): " << this->StructuralStiffness << ", "
-     << this->ShearStiffness << ", " << this->BendStiffness << "\n";
-  os << indent << "Damping (structural, shear, bend): " << this->StructuralDamping << ", "
-     << this->ShearDamping << ", " << this->BendDamping << "\n";
-  os << indent << "RestLengthScale: " << this->RestLengthScale << "\n";
-  os << indent << "Mass: " << this->Mass << "\n";
-  os << indent << "Gravity: (" << this->Gravity[0] << ", " << this->Gravity[1] << ", "
-     << this->Gravity[2] << ")\n";
-  os << indent << "Wind: (" << this->Wind[0] << ", " << this->Wind[1] << ", " << this->Wind[2]
-     << ")\n";
-  os << indent << "AirDensity: " << this->AirDensity << "\n";
-  os << indent << "DragCoefficient: " << this->DragCoefficient << "\n";
-  os << indent << "LiftCoefficient: " << this->LiftCoefficient << "\n";
-  os << indent << "AirDamping: " << this->AirDamping << "\n";
-  os << indent << "Resolution: " << this->Resolution[0] << " x " << this->Resolution[1] << "\n";
-  os << indent << "Size: " << this->Size[0] << " x " << this->Size[1] << "\n";
-  os << indent << "Origin: (" << this->Origin[0] << ", " << this->Origin[1] << ", "
-     << this->Origin[2] << ")\n";
-  os << indent << "Pins: " << this->Pins << "\n";
+  vtkMassSpringClothPrintSharedProperties(this, os, indent);
 }

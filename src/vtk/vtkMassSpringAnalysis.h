@@ -28,6 +28,7 @@
 #define vtkMassSpringAnalysis_h
 
 #include "AnimKitFiltersModule.h"
+#include "vtkMassSpringClothBase.h" // for the property macros shared with the cloth filters
 #include "vtkObject.h"
 
 class vtkDataArray;
@@ -79,17 +80,9 @@ public:
   vtkGetMacro(ImplicitSolver, int);
   ///@}
 
-  ///@{
-  /// Newton and local/global iterations per step, in [1, 10000] (default 10).
-  vtkSetClampMacro(Iterations, int, 1, 10000);
-  vtkGetMacro(Iterations, int);
-  ///@}
-
-  ///@{
-  /// Relative tolerance of the implicit solvers, in [0, 1] (default 1e-10).
-  vtkSetClampMacro(Tolerance, double, 0.0, 1.0);
-  vtkGetMacro(Tolerance, double);
-  ///@}
+  /// Iterations per step of Newton and local/global, Tolerance of the implicit solvers (ranges and
+  /// defaults: vtkMassSpringClothSolverPropertiesMacro, vtkMassSpringClothBase.h).
+  vtkMassSpringClothSolverPropertiesMacro();
 
   ///@{
   /// Cap on conjugate-gradient iterations per step, in [1, 1000000] (default 1000).
@@ -110,74 +103,19 @@ public:
   vtkGetMacro(StrainLimit, double);
   ///@}
 
-  ///@{
-  /// Spring stiffness ks (N/m), in [0, 1e9] (defaults 1000, 1000, 100).
-  vtkSetClampMacro(StructuralStiffness, double, 0.0, 1e9);
-  vtkGetMacro(StructuralStiffness, double);
-  vtkSetClampMacro(ShearStiffness, double, 0.0, 1e9);
-  vtkGetMacro(ShearStiffness, double);
-  vtkSetClampMacro(BendStiffness, double, 0.0, 1e9);
-  vtkGetMacro(BendStiffness, double);
-  ///@}
+  /// Stiffness ks (N/m) and damping kd (N s/m) of the structural, shear and bend springs,
+  /// RestLengthScale and total Mass (kg) (ranges and defaults:
+  /// vtkMassSpringClothSpringPropertiesMacro, vtkMassSpringClothBase.h).
+  vtkMassSpringClothSpringPropertiesMacro();
 
-  ///@{
-  /// Spring damping kd (N s/m), in [0, 1e6] (defaults 0).
-  vtkSetClampMacro(StructuralDamping, double, 0.0, 1e6);
-  vtkGetMacro(StructuralDamping, double);
-  vtkSetClampMacro(ShearDamping, double, 0.0, 1e6);
-  vtkGetMacro(ShearDamping, double);
-  vtkSetClampMacro(BendDamping, double, 0.0, 1e6);
-  vtkGetMacro(BendDamping, double);
-  ///@}
+  /// Gravity (m/s^2), Wind (m/s), AirDensity (kg/m^3), DragCoefficient, LiftCoefficient and
+  /// AirDamping (1/s) (ranges and defaults: vtkMassSpringClothForcePropertiesMacro,
+  /// vtkMassSpringClothBase.h).
+  vtkMassSpringClothForcePropertiesMacro();
 
-  ///@{
-  /// Rest length = initial length * RestLengthScale, in [0.01, 100] (default 1).
-  vtkSetClampMacro(RestLengthScale, double, 0.01, 100.0);
-  vtkGetMacro(RestLengthScale, double);
-  ///@}
-
-  ///@{
-  /// Total mass (kg) when the input has no Mass array, in [0, 1e9]; must be > 0 (default 1).
-  vtkSetClampMacro(Mass, double, 0.0, 1e9);
-  vtkGetMacro(Mass, double);
-  ///@}
-
-  ///@{
-  /// Gravitational acceleration (m/s^2, default (0, 0, -9.81)) and mean wind velocity (m/s,
-  /// default 0).
-  vtkSetVector3Macro(Gravity, double);
-  vtkGetVector3Macro(Gravity, double);
-  vtkSetVector3Macro(Wind, double);
-  vtkGetVector3Macro(Wind, double);
-  ///@}
-
-  ///@{
-  /// Air density rho (kg/m^3, [0, 1000], default 1.2), drag coefficient C_d ([0, 100], default
-  /// 1), lift coefficient C_l ([-100, 100], default 0), air damping c (1/s, [0, 1000], default 0):
-  /// as in vtkMassSpringCloth.
-  vtkSetClampMacro(AirDensity, double, 0.0, 1000.0);
-  vtkGetMacro(AirDensity, double);
-  vtkSetClampMacro(DragCoefficient, double, 0.0, 100.0);
-  vtkGetMacro(DragCoefficient, double);
-  vtkSetClampMacro(LiftCoefficient, double, -100.0, 100.0);
-  vtkGetMacro(LiftCoefficient, double);
-  vtkSetClampMacro(AirDamping, double, 0.0, 1000.0);
-  vtkGetMacro(AirDamping, double);
-  ///@}
-
-  ///@{
-  /// Grid vertices along x and y, each in [2, 10000] (default 20 x 20); grid width and height (m,
-  /// each in [0, 1e6], must be > 0; default 1 x 1); grid corner (m, default 0); pin preset 0 none, 1 top corners (default), 2
-  /// top edge. Grid only.
-  virtual void SetResolution(int nx, int ny);
-  vtkGetVector2Macro(Resolution, int);
-  virtual void SetSize(double width, double height);
-  vtkGetVector2Macro(Size, double);
-  vtkSetVector3Macro(Origin, double);
-  vtkGetVector3Macro(Origin, double);
-  vtkSetClampMacro(Pins, int, 0, 2);
-  vtkGetMacro(Pins, int);
-  ///@}
+  /// The grid used without input: Resolution, Size (m), Origin (m) and Pins (ranges and defaults:
+  /// vtkMassSpringClothGridPropertiesMacro, vtkMassSpringClothBase.h).
+  vtkMassSpringClothGridPropertiesMacro();
 
   ///@{
   /// Threads of the core's OpenMP loops started from the calling thread (omp_set_num_threads;
@@ -247,31 +185,12 @@ protected:
   vtkMassSpringAnalysis();
   ~vtkMassSpringAnalysis() override;
 
+  vtkMassSpringClothSharedMembersMacro();
   int ImplicitSolver;
-  int Iterations;
-  double Tolerance;
   int CGMaxIterations;
   double EnergyGrowthLimit;
   double EnergyLossLimit;
   double StrainLimit;
-  double StructuralStiffness;
-  double ShearStiffness;
-  double BendStiffness;
-  double StructuralDamping;
-  double ShearDamping;
-  double BendDamping;
-  double RestLengthScale;
-  double Mass;
-  double Gravity[3];
-  double Wind[3];
-  double AirDensity;
-  double DragCoefficient;
-  double LiftCoefficient;
-  double AirDamping;
-  int Resolution[2];
-  double Size[2];
-  double Origin[3];
-  int Pins;
 
 private:
   vtkMassSpringAnalysis(const vtkMassSpringAnalysis&) = delete;

@@ -17,24 +17,8 @@ vtkMassSpringClothBase::vtkMassSpringClothBase()
   , TimeStep(5e-4)
   , Substeps(40)
   , NumberOfFrames(100)
-  , Iterations(10)
-  , Tolerance(1e-10)
-  , StructuralStiffness(1000.0)
-  , ShearStiffness(1000.0)
-  , BendStiffness(100.0)
-  , StructuralDamping(0.0)
-  , ShearDamping(0.0)
-  , BendDamping(0.0)
-  , RestLengthScale(1.0)
-  , Mass(1.0)
-  , Gravity{ 0.0, 0.0, -9.81 }
-  , Wind{ 0.0, 0.0, 0.0 }
-  , AirDensity(1.2)
-  , DragCoefficient(1.0)
-  , LiftCoefficient(0.0)
   , GustAmplitude(0.0)
   , GustFrequency(0.0)
-  , AirDamping(0.0)
   , Thickness(0.01)
   , Friction(0.2)
   , GroundPlane(0)
@@ -43,10 +27,6 @@ vtkMassSpringClothBase::vtkMassSpringClothBase()
   , Sphere(0)
   , SphereCenter{ 0.5, 0.5, -0.5 }
   , SphereRadius(0.25)
-  , Resolution{ 20, 20 }
-  , Size{ 1.0, 1.0 }
-  , Origin{ 0.0, 0.0, 0.0 }
-  , Pins(PINS_TOP_CORNERS)
   , Scene(new vtkScene)
 {
   this->SetNumberOfInputPorts(2);
@@ -56,33 +36,6 @@ vtkMassSpringClothBase::vtkMassSpringClothBase()
 vtkMassSpringClothBase::~vtkMassSpringClothBase()
 {
   delete this->Scene;
-}
-
-void vtkMassSpringClothBase::SetResolution(int nx, int ny)
-{
-  nx = std::min(std::max(nx, 2), 10000);
-  ny = std::min(std::max(ny, 2), 10000);
-  if (this->Resolution[0] != nx || this->Resolution[1] != ny)
-  {
-    this->Resolution[0] = nx;
-    this->Resolution[1] = ny;
-    this->Modified();
-  }
-}
-
-void vtkMassSpringClothBase::SetSize(double width, double height)
-{
-  // NaN is kept (and reported when the scene is built), other values are clamped.
-  auto clamp = [](double v) { return v < 0.0 ? 0.0 : (v > 1e6 ? 1e6 : v); };
-  width = clamp(width);
-  height = clamp(height);
-  // NaN compares unequal to itself: a NaN setting always counts as a change.
-  if (!(this->Size[0] == width) || !(this->Size[1] == height))
-  {
-    this->Size[0] = width;
-    this->Size[1] = height;
-    this->Modified();
-  }
 }
 
 void vtkMassSpringClothBase::AddObstacleConnection(vtkAlgorithmOutput* output)
@@ -213,26 +166,9 @@ void vtkMassSpringClothBase::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "TimeStep: " << this->TimeStep << "\n";
   os << indent << "Substeps: " << this->Substeps << "\n";
   os << indent << "NumberOfFrames: " << this->NumberOfFrames << "\n";
-  os << indent << "Iterations: " << this->Iterations << "\n";
-  os << indent << "Tolerance: " << this->Tolerance << "\n";
-  os << indent << "StructuralStiffness: " << this->StructuralStiffness << "\n";
-  os << indent << "ShearStiffness: " << this->ShearStiffness << "\n";
-  os << indent << "BendStiffness: " << this->BendStiffness << "\n";
-  os << indent << "StructuralDamping: " << this->StructuralDamping << "\n";
-  os << indent << "ShearDamping: " << this->ShearDamping << "\n";
-  os << indent << "BendDamping: " << this->BendDamping << "\n";
-  os << indent << "RestLengthScale: " << this->RestLengthScale << "\n";
-  os << indent << "Mass: " << this->Mass << "\n";
-  os << indent << "Gravity: ";
-  vec3(this->Gravity);
-  os << indent << "Wind: ";
-  vec3(this->Wind);
-  os << indent << "AirDensity: " << this->AirDensity << "\n";
-  os << indent << "DragCoefficient: " << this->DragCoefficient << "\n";
-  os << indent << "LiftCoefficient: " << this->LiftCoefficient << "\n";
+  vtkMassSpringClothPrintSharedProperties(this, os, indent);
   os << indent << "GustAmplitude: " << this->GustAmplitude << "\n";
   os << indent << "GustFrequency: " << this->GustFrequency << "\n";
-  os << indent << "AirDamping: " << this->AirDamping << "\n";
   os << indent << "Thickness: " << this->Thickness << "\n";
   os << indent << "Friction: " << this->Friction << "\n";
   os << indent << "GroundPlane: " << this->GroundPlane << "\n";
@@ -244,10 +180,5 @@ void vtkMassSpringClothBase::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SphereCenter: ";
   vec3(this->SphereCenter);
   os << indent << "SphereRadius: " << this->SphereRadius << "\n";
-  os << indent << "Resolution: " << this->Resolution[0] << " " << this->Resolution[1] << "\n";
-  os << indent << "Size: " << this->Size[0] << " " << this->Size[1] << "\n";
-  os << indent << "Origin: ";
-  vec3(this->Origin);
-  os << indent << "Pins: " << this->Pins << "\n";
   os << indent << "Status: " << this->Scene->Status << "\n";
 }

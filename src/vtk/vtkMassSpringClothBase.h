@@ -25,6 +25,135 @@
 
 #include <vector> // for the integrators of UpdateScene
 
+// The properties that vtkMassSpringAnalysis (a vtkObject, not an algorithm) shares with the cloth
+// filters, declared once here for the base and for the analysis: each macro declares a group of
+// Set/Get methods (public), vtkMassSpringClothSharedMembersMacro their data members with the
+// defaults (protected). The setters clamp to the ranges given.
+
+/// Iterations: Newton and local/global iterations per step, in [1, 10000] (default 10).
+/// Tolerance: relative tolerance of the implicit solvers, in [0, 1] (default 1e-10).
+#define vtkMassSpringClothSolverPropertiesMacro()                                                   \
+  vtkSetClampMacro(Iterations, int, 1, 10000);                                                      \
+  vtkGetMacro(Iterations, int);                                                                     \
+  vtkSetClampMacro(Tolerance, double, 0.0, 1.0);                                                    \
+  vtkGetMacro(Tolerance, double)
+
+/// StructuralStiffness, ShearStiffness, BendStiffness: spring stiffness ks (N/m), in [0, 1e9]
+/// (defaults 1000, 1000, 100).
+/// StructuralDamping, ShearDamping, BendDamping: spring damping kd (N s/m), in [0, 1e6]
+/// (defaults 0).
+/// RestLengthScale: rest length = initial length * RestLengthScale, in [0.01, 100] (< 1
+/// pre-tensions; default 1).
+/// Mass: total mass (kg) when the input has no Mass array, in [0, 1e9]; must be > 0 (default 1).
+#define vtkMassSpringClothSpringPropertiesMacro()                                                   \
+  vtkSetClampMacro(StructuralStiffness, double, 0.0, 1e9);                                          \
+  vtkGetMacro(StructuralStiffness, double);                                                         \
+  vtkSetClampMacro(ShearStiffness, double, 0.0, 1e9);                                               \
+  vtkGetMacro(ShearStiffness, double);                                                              \
+  vtkSetClampMacro(BendStiffness, double, 0.0, 1e9);                                                \
+  vtkGetMacro(BendStiffness, double);                                                               \
+  vtkSetClampMacro(StructuralDamping, double, 0.0, 1e6);                                            \
+  vtkGetMacro(StructuralDamping, double);                                                           \
+  vtkSetClampMacro(ShearDamping, double, 0.0, 1e6);                                                 \
+  vtkGetMacro(ShearDamping, double);                                                                \
+  vtkSetClampMacro(BendDamping, double, 0.0, 1e6);                                                  \
+  vtkGetMacro(BendDamping, double);                                                                 \
+  vtkSetClampMacro(RestLengthScale, double, 0.01, 100.0);                                           \
+  vtkGetMacro(RestLengthScale, double);                                                             \
+  vtkSetClampMacro(Mass, double, 0.0, 1e9);                                                         \
+  vtkGetMacro(Mass, double)
+
+/// Gravity: gravitational acceleration (m/s^2, default (0, 0, -9.81)).
+/// Wind: mean wind velocity (m/s, default 0).
+/// AirDensity: air density rho (kg/m^3), in [0, 1000] (default 1.2).
+/// DragCoefficient: aerodynamic drag coefficient C_d, in [0, 100] (default 1): per triangle
+/// f = 1/2 rho C_d A |u_n| u_n n with u the wind relative to the triangle.
+/// LiftCoefficient: aerodynamic lift coefficient C_l, in [-100, 100] (default 0).
+/// AirDamping: air damping c (1/s), in [0, 1000]: f = -c m v per vertex (default 0).
+#define vtkMassSpringClothForcePropertiesMacro()                                                    \
+  vtkSetVector3Macro(Gravity, double);                                                              \
+  vtkGetVector3Macro(Gravity, double);                                                              \
+  vtkSetVector3Macro(Wind, double);                                                                 \
+  vtkGetVector3Macro(Wind, double);                                                                 \
+  vtkSetClampMacro(AirDensity, double, 0.0, 1000.0);                                                \
+  vtkGetMacro(AirDensity, double);                                                                  \
+  vtkSetClampMacro(DragCoefficient, double, 0.0, 100.0);                                            \
+  vtkGetMacro(DragCoefficient, double);                                                             \
+  vtkSetClampMacro(LiftCoefficient, double, -100.0, 100.0);                                         \
+  vtkGetMacro(LiftCoefficient, double);                                                             \
+  vtkSetClampMacro(AirDamping, double, 0.0, 1000.0);                                                \
+  vtkGetMacro(AirDamping, double)
+
+/// The grid, used when there is no input polydata:
+/// Resolution: grid vertices along x and y, each in [2, 10000] (default 20 x 20).
+/// Size: grid width and height (m), each in [0, 1e6]; must be > 0 (default 1 x 1). NaN is kept
+/// (and reported when the scene is built): it compares unequal, so setting it always counts as a
+/// change.
+/// Origin: grid corner (m, default (0, 0, 0)); the grid spans [Origin, Origin + Size] in x and y
+/// at z = Origin[2].
+/// Pins: pin preset, 0 none, 1 the two top corners (default), 2 the whole top edge ("top" is the
+/// edge y = Origin[1] + Size[1]); SetPinsToNone, SetPinsToTopCorners, SetPinsToTopEdge.
+#define vtkMassSpringClothGridPropertiesMacro()                                                     \
+  virtual void SetResolution(int nx, int ny)                                                        \
+  {                                                                                                 \
+    nx = nx < 2 ? 2 : (nx > 10000 ? 10000 : nx);                                                    \
+    ny = ny < 2 ? 2 : (ny > 10000 ? 10000 : ny);                                                    \
+    if (this->Resolution[0] != nx || this->Resolution[1] != ny)                                     \
+    {                                                                                               \
+      this->Resolution[0] = nx;                                                                     \
+      this->Resolution[1] = ny;                                                                     \
+      this->Modified();                                                                             \
+    }                                                                                               \
+  }                                                                                                 \
+  virtual void SetResolution(const int resolution[2])                                               \
+  {                                                                                                 \
+    this->SetResolution(resolution[0], resolution[1]);                                              \
+  }                                                                                                 \
+  vtkGetVector2Macro(Resolution, int);                                                              \
+  virtual void SetSize(double width, double height)                                                 \
+  {                                                                                                 \
+    width = width < 0.0 ? 0.0 : (width > 1e6 ? 1e6 : width);                                        \
+    height = height < 0.0 ? 0.0 : (height > 1e6 ? 1e6 : height);                                    \
+    if (!(this->Size[0] == width) || !(this->Size[1] == height))                                    \
+    {                                                                                               \
+      this->Size[0] = width;                                                                        \
+      this->Size[1] = height;                                                                       \
+      this->Modified();                                                                             \
+    }                                                                                               \
+  }                                                                                                 \
+  virtual void SetSize(const double size[2]) { this->SetSize(size[0], size[1]); }                   \
+  vtkGetVector2Macro(Size, double);                                                                 \
+  vtkSetVector3Macro(Origin, double);                                                               \
+  vtkGetVector3Macro(Origin, double);                                                               \
+  vtkSetClampMacro(Pins, int, 0, 2);                                                                \
+  vtkGetMacro(Pins, int);                                                                           \
+  void SetPinsToNone() { this->SetPins(0); }                                                        \
+  void SetPinsToTopCorners() { this->SetPins(1); }                                                  \
+  void SetPinsToTopEdge() { this->SetPins(2); }
+
+/// The data members of the four property groups above, with their defaults (protected).
+#define vtkMassSpringClothSharedMembersMacro()                                                      \
+  int Iterations = 10;                                                                              \
+  double Tolerance = 1e-10;                                                                         \
+  double StructuralStiffness = 1000.0;                                                              \
+  double ShearStiffness = 1000.0;                                                                   \
+  double BendStiffness = 100.0;                                                                     \
+  double StructuralDamping = 0.0;                                                                   \
+  double ShearDamping = 0.0;                                                                        \
+  double BendDamping = 0.0;                                                                         \
+  double RestLengthScale = 1.0;                                                                     \
+  double Mass = 1.0;                                                                                \
+  double Gravity[3] = { 0.0, 0.0, -9.81 };                                                          \
+  double Wind[3] = { 0.0, 0.0, 0.0 };                                                               \
+  double AirDensity = 1.2;                                                                          \
+  double DragCoefficient = 1.0;                                                                     \
+  double LiftCoefficient = 0.0;                                                                     \
+  double AirDamping = 0.0;                                                                          \
+  int Resolution[2] = { 20, 20 };                                                                   \
+  double Size[2] = { 1.0, 1.0 };                                                                    \
+  double Origin[3] = { 0.0, 0.0, 0.0 };                                                             \
+  int Pins = 1
+
 class vtkAlgorithmOutput;
 
 class ANIMKITFILTERS_EXPORT vtkMassSpringClothBase : public vtkPolyDataAlgorithm
@@ -72,80 +201,19 @@ public:
   vtkGetMacro(NumberOfFrames, int);
   ///@}
 
-  ///@{
-  /// Newton and local/global iterations per step, in [1, 10000] (default 10).
-  vtkSetClampMacro(Iterations, int, 1, 10000);
-  vtkGetMacro(Iterations, int);
-  ///@}
+  /// Iterations per step of Newton and local/global, Tolerance of the implicit solvers (ranges and
+  /// defaults: vtkMassSpringClothSolverPropertiesMacro, vtkMassSpringClothBase.h).
+  vtkMassSpringClothSolverPropertiesMacro();
 
-  ///@{
-  /// Relative tolerance of the implicit solvers, in [0, 1] (default 1e-10).
-  vtkSetClampMacro(Tolerance, double, 0.0, 1.0);
-  vtkGetMacro(Tolerance, double);
-  ///@}
+  /// Stiffness ks (N/m) and damping kd (N s/m) of the structural, shear and bend springs,
+  /// RestLengthScale and total Mass (kg) (ranges and defaults:
+  /// vtkMassSpringClothSpringPropertiesMacro, vtkMassSpringClothBase.h).
+  vtkMassSpringClothSpringPropertiesMacro();
 
-  ///@{
-  /// Spring stiffness ks (N/m), in [0, 1e9] (defaults 1000, 1000, 100).
-  vtkSetClampMacro(StructuralStiffness, double, 0.0, 1e9);
-  vtkGetMacro(StructuralStiffness, double);
-  vtkSetClampMacro(ShearStiffness, double, 0.0, 1e9);
-  vtkGetMacro(ShearStiffness, double);
-  vtkSetClampMacro(BendStiffness, double, 0.0, 1e9);
-  vtkGetMacro(BendStiffness, double);
-  ///@}
-
-  ///@{
-  /// Spring damping kd (N s/m), in [0, 1e6] (defaults 0).
-  vtkSetClampMacro(StructuralDamping, double, 0.0, 1e6);
-  vtkGetMacro(StructuralDamping, double);
-  vtkSetClampMacro(ShearDamping, double, 0.0, 1e6);
-  vtkGetMacro(ShearDamping, double);
-  vtkSetClampMacro(BendDamping, double, 0.0, 1e6);
-  vtkGetMacro(BendDamping, double);
-  ///@}
-
-  ///@{
-  /// Rest length = initial length * RestLengthScale, in [0.01, 100] (< 1 pre-tensions; default 1).
-  vtkSetClampMacro(RestLengthScale, double, 0.01, 100.0);
-  vtkGetMacro(RestLengthScale, double);
-  ///@}
-
-  ///@{
-  /// Total mass (kg) when the input has no Mass array, in [0, 1e9]; must be > 0 (default 1).
-  vtkSetClampMacro(Mass, double, 0.0, 1e9);
-  vtkGetMacro(Mass, double);
-  ///@}
-
-  ///@{
-  /// Gravitational acceleration (m/s^2, default (0, 0, -9.81)).
-  vtkSetVector3Macro(Gravity, double);
-  vtkGetVector3Macro(Gravity, double);
-  ///@}
-
-  ///@{
-  /// Mean wind velocity (m/s, default 0).
-  vtkSetVector3Macro(Wind, double);
-  vtkGetVector3Macro(Wind, double);
-  ///@}
-
-  ///@{
-  /// Air density rho (kg/m^3), in [0, 1000] (default 1.2).
-  vtkSetClampMacro(AirDensity, double, 0.0, 1000.0);
-  vtkGetMacro(AirDensity, double);
-  ///@}
-
-  ///@{
-  /// Aerodynamic drag coefficient C_d, in [0, 100] (default 1): per triangle
-  /// f = 1/2 rho C_d A |u_n| u_n n with u the wind relative to the triangle.
-  vtkSetClampMacro(DragCoefficient, double, 0.0, 100.0);
-  vtkGetMacro(DragCoefficient, double);
-  ///@}
-
-  ///@{
-  /// Aerodynamic lift coefficient C_l, in [-100, 100] (default 0).
-  vtkSetClampMacro(LiftCoefficient, double, -100.0, 100.0);
-  vtkGetMacro(LiftCoefficient, double);
-  ///@}
+  /// Gravity (m/s^2), Wind (m/s), AirDensity (kg/m^3), DragCoefficient, LiftCoefficient and
+  /// AirDamping (1/s) (ranges and defaults: vtkMassSpringClothForcePropertiesMacro,
+  /// vtkMassSpringClothBase.h).
+  vtkMassSpringClothForcePropertiesMacro();
 
   ///@{
   /// Gusts: wind(t) = Wind (1 + GustAmplitude sin(2 pi GustFrequency t)); amplitude in [0, 10]
@@ -154,12 +222,6 @@ public:
   vtkGetMacro(GustAmplitude, double);
   vtkSetClampMacro(GustFrequency, double, 0.0, 1000.0);
   vtkGetMacro(GustFrequency, double);
-  ///@}
-
-  ///@{
-  /// Air damping c (1/s), in [0, 1000]: f = -c m v per vertex (default 0).
-  vtkSetClampMacro(AirDamping, double, 0.0, 1000.0);
-  vtkGetMacro(AirDamping, double);
   ///@}
 
   ///@{
@@ -198,34 +260,9 @@ public:
   vtkGetMacro(SphereRadius, double);
   ///@}
 
-  ///@{
-  /// Grid vertices along x and y, each in [2, 10000] (default 20 x 20; source mode only).
-  virtual void SetResolution(int nx, int ny);
-  virtual void SetResolution(const int resolution[2]) { this->SetResolution(resolution[0], resolution[1]); }
-  vtkGetVector2Macro(Resolution, int);
-  ///@}
-
-  ///@{
-  /// Grid width and height (m), each in [0, 1e6]; must be > 0 (default 1 x 1; source mode only).
-  virtual void SetSize(double width, double height);
-  virtual void SetSize(const double size[2]) { this->SetSize(size[0], size[1]); }
-  vtkGetVector2Macro(Size, double);
-  ///@}
-
-  ///@{
-  /// Grid corner (m, default (0, 0, 0); source mode only).
-  vtkSetVector3Macro(Origin, double);
-  vtkGetVector3Macro(Origin, double);
-  ///@}
-
-  ///@{
-  /// Pin preset of the grid: none, the two top corners (default), the whole top edge.
-  vtkSetClampMacro(Pins, int, PINS_NONE, PINS_TOP_EDGE);
-  vtkGetMacro(Pins, int);
-  void SetPinsToNone() { this->SetPins(PINS_NONE); }
-  void SetPinsToTopCorners() { this->SetPins(PINS_TOP_CORNERS); }
-  void SetPinsToTopEdge() { this->SetPins(PINS_TOP_EDGE); }
-  ///@}
+  /// The grid used without input: Resolution, Size (m), Origin (m) and Pins (ranges and defaults:
+  /// vtkMassSpringClothGridPropertiesMacro, vtkMassSpringClothBase.h).
+  vtkMassSpringClothGridPropertiesMacro();
 
   ///@{
   /// Obstacles on input port 1 (triangle meshes; repeatable, optional).
@@ -264,28 +301,13 @@ protected:
   /// (private/vtkMassSpringClothScene.h).
   int UpdateScene(vtkInformationVector** inputVector, const std::vector<int>& integrators);
 
+  vtkMassSpringClothSharedMembersMacro();
   int ImplicitSolver;
   double TimeStep;
   int Substeps;
   int NumberOfFrames;
-  int Iterations;
-  double Tolerance;
-  double StructuralStiffness;
-  double ShearStiffness;
-  double BendStiffness;
-  double StructuralDamping;
-  double ShearDamping;
-  double BendDamping;
-  double RestLengthScale;
-  double Mass;
-  double Gravity[3];
-  double Wind[3];
-  double AirDensity;
-  double DragCoefficient;
-  double LiftCoefficient;
   double GustAmplitude;
   double GustFrequency;
-  double AirDamping;
   double Thickness;
   double Friction;
   vtkTypeBool GroundPlane;
@@ -294,10 +316,6 @@ protected:
   vtkTypeBool Sphere;
   double SphereCenter[3];
   double SphereRadius;
-  int Resolution[2];
-  double Size[2];
-  double Origin[3];
-  int Pins;
 
   /// The scene, its frame caches and what they were built from (private/vtkMassSpringClothScene.h).
   struct vtkScene;
@@ -307,5 +325,39 @@ private:
   vtkMassSpringClothBase(const vtkMassSpringClothBase&) = delete;
   void operator=(const vtkMassSpringClothBase&) = delete;
 };
+
+#ifndef __VTK_WRAP__
+/// Prints the properties of the shared groups (solver, springs, forces, grid) of `self`, a
+/// vtkMassSpringClothBase or a vtkMassSpringAnalysis, one "Name: value" line each (PrintSelf).
+template <class T>
+void vtkMassSpringClothPrintSharedProperties(T* self, ostream& os, vtkIndent indent)
+{
+  auto vec3 = [&os](const double* v) { os << v[0] << " " << v[1] << " " << v[2] << "\n"; };
+  os << indent << "Iterations: " << self->GetIterations() << "\n";
+  os << indent << "Tolerance: " << self->GetTolerance() << "\n";
+  os << indent << "StructuralStiffness: " << self->GetStructuralStiffness() << "\n";
+  os << indent << "ShearStiffness: " << self->GetShearStiffness() << "\n";
+  os << indent << "BendStiffness: " << self->GetBendStiffness() << "\n";
+  os << indent << "StructuralDamping: " << self->GetStructuralDamping() << "\n";
+  os << indent << "ShearDamping: " << self->GetShearDamping() << "\n";
+  os << indent << "BendDamping: " << self->GetBendDamping() << "\n";
+  os << indent << "RestLengthScale: " << self->GetRestLengthScale() << "\n";
+  os << indent << "Mass: " << self->GetMass() << "\n";
+  os << indent << "Gravity: ";
+  vec3(self->GetGravity());
+  os << indent << "Wind: ";
+  vec3(self->GetWind());
+  os << indent << "AirDensity: " << self->GetAirDensity() << "\n";
+  os << indent << "DragCoefficient: " << self->GetDragCoefficient() << "\n";
+  os << indent << "LiftCoefficient: " << self->GetLiftCoefficient() << "\n";
+  os << indent << "AirDamping: " << self->GetAirDamping() << "\n";
+  os << indent << "Resolution: " << self->GetResolution()[0] << " " << self->GetResolution()[1]
+     << "\n";
+  os << indent << "Size: " << self->GetSize()[0] << " " << self->GetSize()[1] << "\n";
+  os << indent << "Origin: ";
+  vec3(self->GetOrigin());
+  os << indent << "Pins: " << self->GetPins() << "\n";
+}
+#endif
 
 #endif
