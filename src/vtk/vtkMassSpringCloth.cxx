@@ -1,7 +1,6 @@
 #include "vtkMassSpringCloth.h"
 
 #include "vtkInformation.h"
-#include "vtkInformationVector.h"
 #include "vtkObjectFactory.h"
 #include "vtkPolyData.h"
 #include "vtkTable.h"
@@ -11,6 +10,8 @@
 #include <algorithm>
 #include <chrono>
 #include <ctime>
+#include <string>
+#include <vector>
 
 namespace glue = animkit::vtkglue;
 
@@ -45,98 +46,66 @@ int vtkMassSpringCloth::FillOutputPortInformation(int port, vtkInformation* info
   return this->Superclass::FillOutputPortInformation(port, info);
 }
 
-int vtkMassSpringCloth::RequestData(
-  vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+bool vtkMassSpringCloth::SelectIntegrators(std::vector<int>& integrators)
 {
-  vtkInformation* outInfo = outputVector->GetInformationObject(0);
-  vtkInformation* tableInfo = outputVector->GetInformationObject(1);
-  vtkPolyData* output = vtkPolyData::GetData(outInfo);
-  vtkTable* table = vtkTable::GetData(tableInfo);
-  vtkInternals& internals = *this->Internals;
+  integrators.assign(1, this->Integrator);
+  return true;
+}
 
-  // The simulation is not distributed: it runs on piece 0, other pieces stay empty.
-  if (glue::is_secondary_piece(outputVector))
-  {
-    return 1;
-  }
-  const int update = this->UpdateScene(inputVector, { this->Integrator });
-  if (update == 0)
-  {
-    return 0;
-  }
-  if (update == 2)
-  {
-    internals.Output.reset();
-  }
-  vtkScene& scene = *this->Scene;
-  const glue::ClothSettings& settings = scene.Settings;
+void vtkMassSpringCloth::SceneChanged()
+{
+  this->Internals->Output.reset();
+}
 
-  const double requested = glue::requested_time(request, outputVector);
-  const double duration = settings.frame_duration();
-  const int k = glue::frame_at(requested, duration, settings.frames);
+namespace
+{
+// Process CPU time (s, all threads).
+double CpuSeconds()
+{
+  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+}
+} // namespace
 
-  glue::FrameCache& cache = *scene.Caches.front();
-  // Wall clock and process CPU time (all threads) of the parts, for GetLastRequestTimes.
-  using Clock = std::chrono::steady_clock;
-  auto cpu_now = []() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; };
-  const Clock::time_point wall0 = Clock::now();
-  const double cpu0 = cpu_now();
-  const double copy_wall0 = cache.copy_seconds(), copy_cpu0 = cache.copy_cpu_seconds();
+bool vtkMassSpringCloth::AdvanceTo(int k)
+{
+  glue::FrameCache& cache = *this->Scene->Caches.front();
+  // Wall clock and process CPU time of the steps and of the copies, for GetLastRequestTimes.
   std::fill(this->LastRequestTimes, this->LastRequestTimes + 6, 0.0);
-  bool completed = true;
-  try
-  {
-    completed = cache.advance(k, [this](long done, long needed) {
-      this->UpdateProgress(static_cast<double>(done) / static_cast<double>(needed));
-      return !this->CheckAbort();
-    });
-  }
-  catch (const std::exception& e)
-  {
-    vtkErrorMacro(<< "simulation failed: " << e.what());
-    scene.Reset();
-    return 0;
-  }
-  const Clock::time_point wall1 = Clock::now();
-  const double cpu1 = cpu_now();
+  const auto wall0 = std::chrono::steady_clock::now();
+  const double cpu0 = CpuSeconds();
+  const double copy_wall0 = cache.copy_seconds(), copy_cpu0 = cache.copy_cpu_seconds();
+  const bool completed = cache.advance(k, [this](long done, long needed) {
+    this->UpdateProgress(static_cast<double>(done) / static_cast<double>(needed));
+    return !this->CheckAbort();
+  });
   const double copy_wall = cache.copy_seconds() - copy_wall0;
   const double copy_cpu = cache.copy_cpu_seconds() - copy_cpu0;
-  this->LastRequestTimes[0] = std::chrono::duration<double>(wall1 - wall0).count() - copy_wall;
+  this->LastRequestTimes[0] =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count() - copy_wall;
   this->LastRequestTimes[1] = copy_wall;
-  this->LastRequestTimes[3] = (cpu1 - cpu0) - copy_cpu;
+  this->LastRequestTimes[3] = (CpuSeconds() - cpu0) - copy_cpu;
   this->LastRequestTimes[4] = copy_cpu;
-  scene.Status = cache.status().message();
-  if (!completed)
-  {
-    return 1;
-  }
+  this->Scene->Status = cache.status().message();
+  return completed;
+}
 
+void vtkMassSpringCloth::FillOutputs(int k, vtkDataObject* outputObject, vtkTable* table)
+{
+  const auto wall0 = std::chrono::steady_clock::now();
+  const double cpu0 = CpuSeconds();
+  const glue::FrameCache& cache = *this->Scene->Caches.front();
   const int shown = std::min(k, cache.last_frame());
   const std::string status = shown < k ? cache.status().message() : std::string("ok");
-  try
-  {
-    glue::OutputArrays arrays;
-    arrays.force = this->ComputeForce != 0;
-    arrays.cell_diagnostics = this->ComputeCellDiagnostics != 0;
-    internals.Output.fill(output, *scene.Scene, cache.system(), cache.frame(shown), shown,
-      status, cache.steps_taken(), arrays);
-    glue::add_energy_columns(table, cache, shown, shown + 1, "", true);
-    glue::add_field_string(table->GetFieldData(), "Status", status);
-  }
-  catch (const std::exception& e)
-  {
-    vtkErrorMacro(<< "output failed: " << e.what());
-    output->Initialize();
-    table->Initialize();
-    return 0;
-  }
-  const double time = k * duration;
-  output->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(), time);
-  table->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(), time);
-  this->LastRequestTimes[2] = std::chrono::duration<double>(Clock::now() - wall1).count();
-  this->LastRequestTimes[5] = cpu_now() - cpu1;
-  this->UpdateProgress(1.0);
-  return 1;
+  glue::OutputArrays arrays;
+  arrays.force = this->ComputeForce != 0;
+  arrays.cell_diagnostics = this->ComputeCellDiagnostics != 0;
+  this->Internals->Output.fill(vtkPolyData::SafeDownCast(outputObject), *this->Scene->Scene,
+    cache.system(), cache.frame(shown), shown, status, cache.steps_taken(), arrays);
+  glue::add_energy_columns(table, cache, shown, shown + 1, "", true);
+  glue::add_field_string(table->GetFieldData(), "Status", status);
+  this->LastRequestTimes[2] =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  this->LastRequestTimes[5] = CpuSeconds() - cpu0;
 }
 
 void vtkMassSpringCloth::PrintSelf(ostream& os, vtkIndent indent)

@@ -118,8 +118,14 @@ protected:
   ~vtkMassSpringCloth() override;
 
   int FillOutputPortInformation(int port, vtkInformation* info) override;
-  int RequestData(vtkInformation* request, vtkInformationVector** inputVector,
-    vtkInformationVector* outputVector) override;
+  /// The one Integrator.
+  bool SelectIntegrators(std::vector<int>& integrators) override;
+  /// Drops the kept output arrays of the previous scene.
+  void SceneChanged() override;
+  /// Advances the frame cache, timing the steps and the copies (LastRequestTimes).
+  bool AdvanceTo(int k) override;
+  /// The cloth (polydata) and the energy table of frame k, timed (LastRequestTimes).
+  void FillOutputs(int k, vtkDataObject* output, vtkTable* table) override;
 
   int Integrator;
   vtkTypeBool ComputeForce;

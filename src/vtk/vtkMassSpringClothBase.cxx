@@ -4,6 +4,7 @@
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkPolyData.h"
+#include "vtkTable.h"
 
 #include "private/vtkMassSpringClothScene.h"
 
@@ -100,6 +101,68 @@ int vtkMassSpringClothBase::RequestUpdateExtent(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
 {
   glue::request_whole_inputs(inputVector, 2);
+  return 1;
+}
+
+int vtkMassSpringClothBase::RequestData(
+  vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  // The simulation is not distributed: it runs on piece 0, other pieces stay empty.
+  if (glue::is_secondary_piece(outputVector))
+  {
+    return 1;
+  }
+  vtkScene& scene = *this->Scene;
+  std::vector<int> integrators;
+  if (!this->SelectIntegrators(integrators))
+  {
+    scene.Reset();
+    return 0;
+  }
+  const int update = this->UpdateScene(inputVector, integrators);
+  if (update == 0)
+  {
+    return 0;
+  }
+  if (update == 2)
+  {
+    this->SceneChanged();
+  }
+
+  const double duration = scene.Settings.frame_duration();
+  const int k =
+    glue::frame_at(glue::requested_time(request, outputVector), duration, scene.Settings.frames);
+  try
+  {
+    if (!this->AdvanceTo(k))
+    {
+      return 1;
+    }
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro(<< "simulation failed: " << e.what());
+    scene.Reset();
+    return 0;
+  }
+
+  vtkDataObject* output = vtkDataObject::GetData(outputVector, 0);
+  vtkTable* table = vtkTable::GetData(outputVector, 1);
+  try
+  {
+    this->FillOutputs(k, output, table);
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro(<< "output failed: " << e.what());
+    output->Initialize();
+    table->Initialize();
+    return 0;
+  }
+  const double time = k * duration;
+  output->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(), time);
+  table->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(), time);
+  this->UpdateProgress(1.0);
   return 1;
 }
 

@@ -155,6 +155,7 @@
   int Pins = 1
 
 class vtkAlgorithmOutput;
+class vtkTable;
 
 class ANIMKITFILTERS_EXPORT vtkMassSpringClothBase : public vtkPolyDataAlgorithm
 {
@@ -292,6 +293,26 @@ protected:
   /// Requests the whole inputs, without a time.
   int RequestUpdateExtent(vtkInformation* request, vtkInformationVector** inputVector,
     vtkInformationVector* outputVector) override;
+
+  /// One request, for the time the consumer asked for (frame k, see the class description): on
+  /// piece 0 only, builds or keeps the scene (UpdateScene with SelectIntegrators), AdvanceTo(k),
+  /// FillOutputs(k), and stamps both outputs with t_k (DATA_TIME_STEP). An exception of the steps
+  /// ("simulation failed: ...", the scene is dropped) or of the output ("output failed: ...") is
+  /// reported with vtkErrorMacro and gives empty output; an abort gives no new output.
+  int RequestData(vtkInformation* request, vtkInformationVector** inputVector,
+    vtkInformationVector* outputVector) override;
+
+  /// The integrators to run (animkit::cloth::IntegratorType values), in output order; false after
+  /// reporting an error with vtkErrorMacro.
+  virtual bool SelectIntegrators(std::vector<int>& integrators) = 0;
+  /// Called after UpdateScene built a new scene (default: nothing).
+  virtual void SceneChanged() {}
+  /// Advances every cache of Scene up to frame k with progress reports and abort checks, and sets
+  /// Scene->Status; returns false when aborted. May throw.
+  virtual bool AdvanceTo(int k) = 0;
+  /// Fills output port 0 (`output`) and port 1 (`table`) with frame k, or with the last valid
+  /// frame before k of a run that diverged. May throw.
+  virtual void FillOutputs(int k, vtkDataObject* output, vtkTable* table) = 0;
 
   /// Makes the scene of the inputs and the properties and one frame cache per entry of
   /// `integrators` (animkit::cloth::IntegratorType values), unless the kept ones were built from

@@ -68,22 +68,9 @@ int vtkMassSpringClothComparison::FillOutputPortInformation(int port, vtkInforma
   return 1;
 }
 
-int vtkMassSpringClothComparison::RequestData(
-  vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+bool vtkMassSpringClothComparison::SelectIntegrators(std::vector<int>& integrators)
 {
-  vtkInformation* outInfo = outputVector->GetInformationObject(0);
-  vtkInformation* tableInfo = outputVector->GetInformationObject(1);
-  vtkMultiBlockDataSet* output = vtkMultiBlockDataSet::GetData(outInfo);
-  vtkTable* table = vtkTable::GetData(tableInfo);
-
-  // The simulation is not distributed: it runs on piece 0, other pieces stay empty.
-  if (glue::is_secondary_piece(outputVector))
-  {
-    return 1;
-  }
-
   using animkit::cloth::IntegratorType;
-  std::vector<int> types;
   const std::pair<vtkTypeBool, IntegratorType> selection[] = {
     { this->CompareExplicitEuler, IntegratorType::ExplicitEuler },
     { this->CompareSymplecticEuler, IntegratorType::SymplecticEuler },
@@ -91,102 +78,78 @@ int vtkMassSpringClothComparison::RequestData(
     { this->CompareImplicitEuler, IntegratorType::ImplicitEuler },
     { this->CompareLocalGlobal, IntegratorType::LocalGlobal },
   };
+  integrators.clear();
   for (const auto& entry : selection)
   {
     if (entry.first)
     {
-      types.push_back(static_cast<int>(entry.second));
+      integrators.push_back(static_cast<int>(entry.second));
     }
   }
-  vtkScene& scene = *this->Scene;
-  if (types.empty())
+  if (integrators.empty())
   {
     vtkErrorMacro(<< "no integrator selected: turn on at least one Compare* property");
-    scene.Reset();
-    return 0;
+    return false;
   }
-  if (!this->UpdateScene(inputVector, types))
-  {
-    return 0;
-  }
-  const glue::ClothSettings& settings = scene.Settings;
+  return true;
+}
 
-  const double duration = settings.frame_duration();
-  const int k = glue::frame_at(glue::requested_time(request, outputVector), duration, settings.frames);
-
-  // Steps still needed by every integrator, for one progress scale over all of them.
+bool vtkMassSpringClothComparison::AdvanceTo(int k)
+{
+  vtkScene& scene = *this->Scene;
+  // Progress on one scale over all integrators, each advanced in turn.
   const std::size_t count = scene.Caches.size();
-  try
+  bool completed = true;
+  for (std::size_t i = 0; i < count && completed; ++i)
   {
-    for (std::size_t i = 0; i < count; ++i)
-    {
-      const bool completed = scene.Caches[i]->advance(k, [this, i, count](long done, long needed) {
-        this->UpdateProgress(
-          (static_cast<double>(i) + static_cast<double>(done) / static_cast<double>(needed)) /
-          static_cast<double>(count));
-        return !this->CheckAbort();
-      });
-      if (!completed)
-      {
-        scene.Status = JoinedStatus(scene.Caches);
-        return 1;
-      }
-    }
-  }
-  catch (const std::exception& e)
-  {
-    vtkErrorMacro(<< "simulation failed: " << e.what());
-    scene.Reset();
-    return 0;
+    completed = scene.Caches[i]->advance(k, [this, i, count](long done, long needed) {
+      this->UpdateProgress(
+        (static_cast<double>(i) + static_cast<double>(done) / static_cast<double>(needed)) /
+        static_cast<double>(count));
+      return !this->CheckAbort();
+    });
   }
   scene.Status = JoinedStatus(scene.Caches);
+  return completed;
+}
 
-  try
+void vtkMassSpringClothComparison::FillOutputs(int k, vtkDataObject* outputObject, vtkTable* table)
+{
+  vtkScene& scene = *this->Scene;
+  vtkMultiBlockDataSet* output = vtkMultiBlockDataSet::SafeDownCast(outputObject);
+  const std::size_t count = scene.Caches.size();
+  const double duration = scene.Settings.frame_duration();
+  output->SetNumberOfBlocks(static_cast<unsigned int>(count));
+  vtkNew<vtkDoubleArray> time;
+  time->SetName("Time");
+  time->SetNumberOfTuples(k + 1);
+  for (int f = 0; f <= k; ++f)
   {
-    output->SetNumberOfBlocks(static_cast<unsigned int>(count));
-    vtkNew<vtkDoubleArray> time;
-    time->SetName("Time");
-    time->SetNumberOfTuples(k + 1);
-    for (int f = 0; f <= k; ++f)
-    {
-      time->SetValue(f, f * duration);
-    }
-    table->AddColumn(time);
-    vtkNew<vtkStringArray> names;
-    names->SetName("Integrator");
-    vtkNew<vtkStringArray> statuses;
-    statuses->SetName("Status");
-    for (std::size_t i = 0; i < count; ++i)
-    {
-      const glue::FrameCache& cache = *scene.Caches[i];
-      const std::string name = animkit::cloth::to_string(cache.type());
-      const int shown = std::min(k, cache.last_frame());
-      const std::string status = shown < k ? cache.status().message() : std::string("ok");
-      vtkNew<vtkPolyData> cloth;
-      glue::fill_cloth(cloth, *scene.Scene, cache.system(), cache.frame(shown), shown, status,
-        cache.steps_taken());
-      const auto block = static_cast<unsigned int>(i);
-      output->SetBlock(block, cloth);
-      output->GetMetaData(block)->Set(vtkCompositeDataSet::NAME(), name.c_str());
-      glue::add_energy_columns(table, cache, shown, k + 1, "_" + name, false);
-      names->InsertNextValue(name);
-      statuses->InsertNextValue(status);
-    }
-    table->GetFieldData()->AddArray(names);
-    table->GetFieldData()->AddArray(statuses);
+    time->SetValue(f, f * duration);
   }
-  catch (const std::exception& e)
+  table->AddColumn(time);
+  vtkNew<vtkStringArray> names;
+  names->SetName("Integrator");
+  vtkNew<vtkStringArray> statuses;
+  statuses->SetName("Status");
+  for (std::size_t i = 0; i < count; ++i)
   {
-    vtkErrorMacro(<< "output failed: " << e.what());
-    output->Initialize();
-    table->Initialize();
-    return 0;
+    const glue::FrameCache& cache = *scene.Caches[i];
+    const std::string name = animkit::cloth::to_string(cache.type());
+    const int shown = std::min(k, cache.last_frame());
+    const std::string status = shown < k ? cache.status().message() : std::string("ok");
+    vtkNew<vtkPolyData> cloth;
+    glue::fill_cloth(cloth, *scene.Scene, cache.system(), cache.frame(shown), shown, status,
+      cache.steps_taken());
+    const auto block = static_cast<unsigned int>(i);
+    output->SetBlock(block, cloth);
+    output->GetMetaData(block)->Set(vtkCompositeDataSet::NAME(), name.c_str());
+    glue::add_energy_columns(table, cache, shown, k + 1, "_" + name, false);
+    names->InsertNextValue(name);
+    statuses->InsertNextValue(status);
   }
-  const double time = k * duration;
-  output->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(), time);
-  table->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(), time);
-  this->UpdateProgress(1.0);
-  return 1;
+  table->GetFieldData()->AddArray(names);
+  table->GetFieldData()->AddArray(statuses);
 }
 
 void vtkMassSpringClothComparison::PrintSelf(ostream& os, vtkIndent indent)

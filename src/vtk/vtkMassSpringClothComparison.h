@@ -68,8 +68,12 @@ protected:
   ~vtkMassSpringClothComparison() override;
 
   int FillOutputPortInformation(int port, vtkInformation* info) override;
-  int RequestData(vtkInformation* request, vtkInformationVector** inputVector,
-    vtkInformationVector* outputVector) override;
+  /// The integrators whose Compare* flag is on, in block order (an error when none is).
+  bool SelectIntegrators(std::vector<int>& integrators) override;
+  /// Advances the integrators' caches one after the other.
+  bool AdvanceTo(int k) override;
+  /// One block per integrator and the combined energy table, of frame k.
+  void FillOutputs(int k, vtkDataObject* output, vtkTable* table) override;
 
   vtkTypeBool CompareExplicitEuler;
   vtkTypeBool CompareSymplecticEuler;
