@@ -44,14 +44,7 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Integrators (the values of vtkMassSpringCloth::Integrator).
-  enum IntegratorTypes
-  {
-    EXPLICIT_EULER = 0,
-    SYMPLECTIC_EULER = 1,
-    RK4 = 2,
-    IMPLICIT_EULER = 3,
-    LOCAL_GLOBAL = 4
-  };
+  vtkMassSpringClothIntegratorTypesMacro();
   /// Solvers of one implicit step for ComputeStepIterates.
   enum StepSolvers
   {

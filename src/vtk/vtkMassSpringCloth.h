@@ -67,14 +67,7 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Integrators (values of the Integrator property).
-  enum IntegratorTypes
-  {
-    EXPLICIT_EULER = 0,
-    SYMPLECTIC_EULER = 1,
-    RK4 = 2,
-    IMPLICIT_EULER = 3,
-    LOCAL_GLOBAL = 4
-  };
+  vtkMassSpringClothIntegratorTypesMacro();
 
   ///@{
   /// Time integrator (default SymplecticEuler).

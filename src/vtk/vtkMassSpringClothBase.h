@@ -15,7 +15,9 @@
  * The scene and one frame cache per integrator are kept between requests and rebuilt only when a
  * setting that changes the simulated frames (compared by value, so toggling the abort flags keeps
  * them; NumberOfFrames only limits the run and keeps them too), the integrators, or the MTime of
- * an input data object changed (UpdateScene).
+ * an input data object changed (UpdateScene). RequestData runs each request for both filters;
+ * the subclasses supply the integrators (SelectIntegrators), the stepping (AdvanceTo) and their
+ * outputs (FillOutputs).
  */
 #ifndef vtkMassSpringClothBase_h
 #define vtkMassSpringClothBase_h
@@ -23,12 +25,25 @@
 #include "AnimKitFiltersModule.h"
 #include "vtkPolyDataAlgorithm.h"
 
-#include <vector> // for the integrators of UpdateScene
+#include <vector> // for the integrators of SelectIntegrators and UpdateScene
 
 // The properties that vtkMassSpringAnalysis (a vtkObject, not an algorithm) shares with the cloth
 // filters, declared once here for the base and for the analysis: each macro declares a group of
 // Set/Get methods (public), vtkMassSpringClothSharedMembersMacro their data members with the
 // defaults (protected). The setters clamp to the ranges given.
+
+/// The integrators, in the order of animkit::cloth::IntegratorType: EXPLICIT_EULER (the lecture's
+/// v += a h, p += v h), SYMPLECTIC_EULER (v += a h, p += v_new h), RK4, IMPLICIT_EULER,
+/// LOCAL_GLOBAL (Liu, Bargteil, O'Brien, Kavan 2013).
+#define vtkMassSpringClothIntegratorTypesMacro()                                                    \
+  enum IntegratorTypes                                                                              \
+  {                                                                                                 \
+    EXPLICIT_EULER = 0,                                                                             \
+    SYMPLECTIC_EULER = 1,                                                                           \
+    RK4 = 2,                                                                                        \
+    IMPLICIT_EULER = 3,                                                                             \
+    LOCAL_GLOBAL = 4                                                                                \
+  }
 
 /// Iterations: Newton and local/global iterations per step, in [1, 10000] (default 10).
 /// Tolerance: relative tolerance of the implicit solvers, in [0, 1] (default 1e-10).
