@@ -2,7 +2,7 @@
 skeleton of seven joints (a neck/head chain from below the chin to the crown, and a two-joint branch
 to each ear), bone-heat skinning weights, the three morph targets of data/suzanne as blendshapes
 (Inflate, Twist, EarsUp), and two seconds of cyclic keyframes: the head turns once and nods twice,
-the ears flap, EarsUp and Inflate pulse.
+the ears flap, EarsUp pulses twice and Inflate once.
 
     PYTHONPATH=<build>/lib/python3/dist-packages /usr/bin/python3 data/rigs/make_suzanne_rig.py [out.vtm]
 
@@ -110,11 +110,13 @@ def joint_keys():
     return keys
 
 
-# Blendshape weight keys: (target, time (s), weight); Twist stays at 0 (unkeyed).
-WEIGHT_KEYS = (
-    [("EarsUp", t, w) for t, w in [(0.0, 0.0), (0.5, 1.0), (1.0, 0.0), (1.5, 1.0), (2.0, 0.0)]]
-    + [("Inflate", t, w) for t, w in [(0.0, 0.0), (0.5, 0.0), (1.0, 0.6), (1.5, 0.0), (2.0, 0.0)]]
-)
+# Blendshape weight keys: (target, time (s), weight). EarsUp pulses twice (0, 1, 0, 1, 0 every
+# 0.5 s: Catmull-Rom tangents vanish at every key, no overshoot); Inflate swells once,
+# 0.6 sin^2(pi t / 2) sampled every KEY_STEP (its Catmull-Rom curve stays within [0, 0.6]); Twist stays
+# at 0 (unkeyed).
+WEIGHT_KEYS = [("EarsUp", t, w) for t, w in [(0.0, 0.0), (0.5, 1.0), (1.0, 0.0), (1.5, 1.0), (2.0, 0.0)]] + [
+    ("Inflate", float(t), float(0.6 * np.sin(np.pi * t / PERIOD) ** 2)) for t in np.arange(0.0, PERIOD + 1e-9, KEY_STEP)
+]
 
 
 def build(out_path):

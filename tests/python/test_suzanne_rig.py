@@ -252,13 +252,25 @@ def test_animation_matches_numpy(rig, t):
     np.testing.assert_allclose(world, posed, atol=1e-10, err_msg="pose at t=%g" % t)
     np.testing.assert_allclose(points(anim.GetOutput(0)), skinned, atol=TOLERANCE, err_msg="mesh at t=%g" % t)
     if t in (0.5, 1.0):  # keys: the weights are the keyed ones
-        np.testing.assert_allclose(weights, {0.5: [0, 0, 1], 1.0: [0.6, 0, 0]}[t], atol=1e-15)
+        np.testing.assert_allclose(weights, {0.5: [0.3, 0, 1], 1.0: [0.6, 0, 0]}[t], atol=1e-12)
+    assert weights.min() >= 0.0 and weights.max() <= 1.0  # the Catmull-Rom curves do not overshoot
     if t in (0.0, 1.0, 2.0):  # every joint angle is zero: the blended mesh, unskinned
         np.testing.assert_allclose(points(anim.GetOutput(0)), blended, atol=TOLERANCE)
     if t in (0.0, 2.0):  # and no blendshape either: the bind mesh
         np.testing.assert_allclose(points(anim.GetOutput(0)), points(rig.GetBlock(0)), atol=TOLERANCE)
     if t == 0.4:  # a frame that moves: the check above is not vacuous
         assert np.abs(points(anim.GetOutput(0)) - points(rig.GetBlock(0))).max() > 0.3
+
+
+def test_weight_curves_stay_in_range(rig):
+    """The keyed weights' Catmull-Rom curves stay in [0, 1] over the whole cycle (no overshoot into
+    a negative Inflate or an EarsUp past its target)."""
+    keys = field_array(rig.GetBlock(1), "BlendShapeWeightKeys")
+    for i in np.unique(keys[:, 0]):
+        k = keys[keys[:, 0] == i]
+        k = k[np.argsort(k[:, 1])]
+        curve = [catmull_rom_cyclic(k[:, 1], k[:, 2], t) for t in np.linspace(0.0, 2.0, 401)]
+        assert min(curve) >= -1e-15 and max(curve) <= 1.0 + 1e-15, TARGETS[int(i)]
 
 
 def test_cycle_repeats(rig):
