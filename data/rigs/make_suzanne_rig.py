@@ -103,7 +103,7 @@ def joint_keys():
     keys = []
     for t in np.arange(0.0, PERIOD + 1e-9, KEY_STEP):
         s = 2 * np.pi * t / PERIOD
-        keys.append(("neck", t, 25.0 * np.sin(s), (0.0, 0.0, 1.0)))  # turns left, then right
+        keys.append(("neck", t, 25.0 * np.sin(s), (0.0, 0.0, 1.0)))  # turns to Suzanne's left, then right
         keys.append(("head", t, 12.0 * np.sin(2 * s), (1.0, 0.0, 0.0)))  # nods twice
         keys.append(("ear_L", t, 20.0 * np.sin(2 * s), (0.0, 1.0, 0.0)))  # ears flap down and up
         keys.append(("ear_R", t, -20.0 * np.sin(2 * s), (0.0, 1.0, 0.0)))
@@ -133,7 +133,8 @@ def build(out_path):
     rig.SetSkeletonData(skeleton_polydata())
     for name in TARGETS:
         target = read_vtp(name)
-        assert target.GetFieldData().GetAbstractArray("Name").GetValue(0) == name
+        if target.GetFieldData().GetAbstractArray("Name").GetValue(0) != name:
+            raise SystemExit("data/suzanne/suzanne_%s.vtp: field data Name is not '%s'" % (name, name))
         rig.AddBlendShapeData(target)
     for joint, t, angle, axis in joint_keys():
         rig.AddJointRotationKeyAxisAngle(joint, float(t), float(angle), *axis)
