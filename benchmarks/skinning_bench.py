@@ -42,7 +42,11 @@ What is timed (per evaluation, then divided by the vertex count):
       floor:          the same base mesh through vtkTrivialProducer -> vtkPassThrough ->
                       vtkPassThrough, the first one Modified() each frame: VTK's executive and
                       shallow copies alone, no AnimKit code;
-      floor1:         the same with one vtkPassThrough (the floor of a single filter).
+      floor1:         the same with one vtkPassThrough (the floor of a single filter);
+      floor1_cold:    floor1's Update() alone (timed by itself) after 10 MB have been streamed through
+                      the caches before each frame, as the blend and skinning kernels do at 100k
+                      vertices: the floor of a single filter in the state a real frame leaves the
+                      caches in.
     Each case's output is checked against numpy (blend then LBS) before timing.
 """
 
@@ -119,7 +123,7 @@ CORE_CASES = {"core_set": "BM_BlendThenLbs100k", "core_keyed": "BM_KeyedBlendThe
 # Per block of rig_keyed frames: [blend, skinning, RequestData] ms per frame (vtkRigAnimation's
 # GetLastRequestTimes).
 RIG_SPLIT = []
-PIPELINE_CASES = ("pipeline_set", "pipeline_keyed", "rig_keyed", "floor", "floor1")
+PIPELINE_CASES = ("pipeline_set", "pipeline_keyed", "rig_keyed", "floor", "floor1", "floor1_cold")
 
 
 def core_once(core_bench):
@@ -326,6 +330,21 @@ def pipeline_cases(n, seed=2):
 
     floor1_frame()
     cases["floor1"] = timed(floor1_frame)
+
+    # floor1_cold: the same filter's Update alone, each after 10 MB streamed through the caches.
+    stream = np.ones(10_000_000 // 8)
+
+    def floor1_cold_block(frames):
+        wall = cpu = 0.0
+        for _ in range(frames):
+            stream[:] += 1.0
+            t0, c0 = time.perf_counter(), time.process_time()
+            floor1_frame()
+            wall += time.perf_counter() - t0
+            cpu += time.process_time() - c0
+        return 1e3 * wall / frames, 1e3 * cpu / frames
+
+    cases["floor1_cold"] = floor1_cold_block
     return cases
 
 
@@ -523,7 +542,8 @@ def report(results, info, load_before, args):
             ("pipeline_keyed", "core_keyed", "vtkBlendShapeFilter -> vtkLinearBlendSkinning, keyed, UpdateTimeStep"),
             ("rig_keyed", "core_keyed", "vtkRigAnimation (normals off), keyed, UpdateTimeStep"),
             ("floor", None, "floor: producer -> vtkPassThrough -> vtkPassThrough (no AnimKit code)"),
-            ("floor1", None, "floor of one filter: producer -> vtkPassThrough")]
+            ("floor1", None, "floor of one filter: producer -> vtkPassThrough"),
+            ("floor1_cold", None, "the same, its Update alone after 10 MB streamed through the caches")]
     for key, ref, label in rows:
         if key not in r1:
             continue
@@ -537,10 +557,11 @@ def report(results, info, load_before, args):
     if "core_set" in r1:
         for t, r in ((1, r1), (2, r2)):
             lines.append("%d thread%s, wall: pipeline - core = %.3f ms (SetWeight), %.3f ms (keyed), rig - core = "
-                         "%.3f ms; floor %.3f ms (one filter: %.3f ms); 10 %% of the core is %.3f ms." % (
+                         "%.3f ms; floor %.3f ms (one filter: %.3f ms, %.3f ms with cold caches); 10 %% of the core "
+                         "is %.3f ms." % (
                              t, "s" if t > 1 else "", r["pipeline_set"] - r["core_set"],
                              r["pipeline_keyed"] - r["core_keyed"], r["rig_keyed"] - r["core_keyed"], r["floor"],
-                             r["floor1"], 0.1 * r["core_set"]))
+                             r["floor1"], r["floor1_cold"], 0.1 * r["core_set"]))
         lines.append("")
     if "rig_split_request" in r1:
         lines.append("vtkRigAnimation's own split of its frame (GetLastRequestTimes, median of the blocks' means, "
