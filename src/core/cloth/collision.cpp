@@ -329,9 +329,11 @@ void CollisionSet::add(std::unique_ptr<Obstacle> obstacle) {
 // change is at most friction times the normal change, and never reverses v_t). The kinetic energy
 // removed is sum_i m_i (|v_i,before|^2 - |v_i,after|^2) / 2. Vertices are independent, so the
 // loop is parallel; only the two report sums are reductions (their summation order, and so their
-// last bits, depend on the thread count; positions and velocities do not).
+// last bits, depend on the thread count; positions and velocities do not). With a ContactLog, each
+// moved vertex sets its own flag and row of `before` in the loop (no races), and one serial sweep
+// over the flags after it lists them in increasing order (only when something moved).
 CollisionReport CollisionSet::resolve(PointsRef x, PointsRef v, const Eigen::VectorXd& mass,
-                                      const std::vector<std::uint8_t>& pinned) const {
+                                      const std::vector<std::uint8_t>& pinned, ContactLog* log) const {
   const Eigen::Index n = x.rows();
   require(v.rows() == n, "CollisionSet::resolve: v has ", v.rows(), " rows, x has ", n);
   require(mass.size() == n, "CollisionSet::resolve: mass has ", mass.size(), " entries, x has ", n, " rows");
@@ -342,6 +344,20 @@ CollisionReport CollisionSet::resolve(PointsRef x, PointsRef v, const Eigen::Vec
   require(std::isfinite(friction) && friction >= 0.0, "CollisionSet::resolve: friction must be finite and >= 0, got ",
           friction);
   CollisionReport report;
+  std::uint8_t* moved_flags = nullptr;
+  double* before[3] = {nullptr, nullptr, nullptr};
+  if (log != nullptr) {
+    if (static_cast<Eigen::Index>(log->moved.size()) != n || log->before.rows() != n) {
+      log->moved.assign(static_cast<std::size_t>(n), 0);
+      log->before.resize(n, 3);
+      log->vertices.clear();
+      log->vertices.reserve(static_cast<std::size_t>(n));
+    }
+    for (const int i : log->vertices) log->moved[static_cast<std::size_t>(i)] = 0;
+    log->vertices.clear();
+    moved_flags = log->moved.data();
+    for (int d = 0; d < 3; ++d) before[d] = log->before.data() + d * log->before.outerStride();
+  }
   if (obstacles_.empty()) return report;
 
   int contacts = 0;
@@ -374,11 +390,19 @@ CollisionReport CollisionSet::resolve(PointsRef x, PointsRef v, const Eigen::Vec
       touched = true;
     }
     if (touched) {
+      if (moved_flags != nullptr) {
+        moved_flags[i] = 1;
+        for (int d = 0; d < 3; ++d) before[d][i] = x(i, d);
+      }
       x.row(i) = p.transpose();
       v.row(i) = vel.transpose();
       ++contacts;
       dissipated += 0.5 * mass[i] * (speed2_before - vel.squaredNorm());
     }
+  }
+  if (moved_flags != nullptr && contacts > 0) {
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (moved_flags[i]) log->vertices.push_back(static_cast<int>(i));
   }
   report.contacts = contacts;
   report.friction_dissipated = dissipated;

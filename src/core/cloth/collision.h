@@ -38,6 +38,15 @@ struct CollisionReport {
   double friction_dissipated = 0.0; ///< kinetic energy removed by friction and inelastic contact (J)
 };
 
+/// Which vertices a CollisionSet::resolve pass moved and where they were before it (for the
+/// energy the projection puts in, Simulator). Sized by the first pass that fills it; each pass
+/// clears only the entries of the previous pass's vertices, so it does not allocate once warm.
+struct ContactLog {
+  std::vector<std::uint8_t> moved;  ///< #V flags, 1 where the last pass moved the vertex
+  std::vector<int> vertices;        ///< the vertices the last pass moved, increasing
+  Points before;                    ///< #V by 3; the rows of `vertices`: positions before the pass
+};
+
 /// A set of obstacles with a common thickness (m) and Coulomb friction coefficient.
 class CollisionSet {
 public:
@@ -53,8 +62,10 @@ public:
   /// reduced by friction * |normal velocity change| (Coulomb), never reversed. mass (#V) is used for
   /// the energy bookkeeping; pinned (#V flags, or empty) vertices are left alone. Parallel over
   /// vertices.
+  /// If log is not null, it records the vertices moved (their flags, their list and their
+  /// positions before the pass; see ContactLog).
   CollisionReport resolve(PointsRef x, PointsRef v, const Eigen::VectorXd& mass,
-                          const std::vector<std::uint8_t>& pinned) const;
+                          const std::vector<std::uint8_t>& pinned, ContactLog* log = nullptr) const;
 
   /// Smallest signed distance minus thickness over all obstacles and non-pinned vertices
   /// (>= -tolerance means no vertex is inside).

@@ -571,6 +571,40 @@ double System::max_strain(PointsCRef x) const {
   return r[1] > 0.0 ? std::numeric_limits<double>::quiet_NaN() : r[0];
 }
 
+Vec3 System::vertex_force(double t, PointsCRef x, PointsCRef v, int i) const {
+  // The terms of evaluate_forces for one vertex: springs through the CSR incidence (the
+  // spring's own end order, d = x_i - x_j), then m g - c m v_i and the incident triangles' wind.
+  const Springs& sp = model_->springs;
+  const Cols X(x), V(v);
+  const Vec3 xi = X.row(i), vi = V.row(i);
+  Vec3 f = Vec3::Zero();
+  const Incidence inc = incident_springs(i);
+  for (int k = 0; k < inc.count; ++k) {
+    const auto s = static_cast<std::size_t>(inc.spring[k]);
+    const Vec3 d = xi - X.row(inc.other[k]);
+    const double len2 = d.squaredNorm();
+    if (!(len2 > 0.0)) continue;  // zero-length spring: no force
+    const double len = std::sqrt(len2);
+    const double rate = (vi - V.row(inc.other[k])).dot(d);
+    f -= ((sp.ks[s] * (len - sp.rest_length[s]) + sp.kd[s] * rate / len) / len) * d;
+  }
+  const double m = model_->mass[i];
+  f += m * field_.gravity - field_.air_damping * m * vi;
+  if (wind_active(*model_, field_)) {
+    const Triangles& tris = model_->triangles;
+    const Vec3 w = field_.wind_at(t);
+    for (int k = triangle_offsets_[static_cast<std::size_t>(i)];
+         k < triangle_offsets_[static_cast<std::size_t>(i) + 1]; ++k) {
+      const int a = tris(triangle_list_[static_cast<std::size_t>(k)], 0),
+                b = tris(triangle_list_[static_cast<std::size_t>(k)], 1),
+                c = tris(triangle_list_[static_cast<std::size_t>(k)], 2);
+      f += triangle_wind(field_, w, X.row(a), X.row(b), X.row(c), V.row(a), V.row(b), V.row(c)) /
+           3.0;
+    }
+  }
+  return f;
+}
+
 void System::strains(PointsCRef x, Eigen::VectorXd& strain) const {
   const Springs& sp = model_->springs;
   const auto ns = static_cast<Eigen::Index>(sp.size());

@@ -83,6 +83,29 @@ public:
   double wind_power(double t, PointsCRef x, PointsCRef v) const;
   /// Largest |l - l0| / l0 over springs with l0 > 0.
   double max_strain(PointsCRef x) const;
+
+  /// Net force (N) on vertex i at time t: row i of forces(t, x, v) (x, v #V by 3), i.e. the
+  /// lecture's spring force of each spring incident to i (elastic and damping), m_i g, the air
+  /// damping -c m_i v_i and one third of the wind force of each triangle incident to i, from i's
+  /// incident springs and triangles only (O(degree); the same terms as forces(), summed in
+  /// another order, so equal to it up to rounding). Reads the Model's spring parameters. For
+  /// the work of driven pins (Simulator).
+  Vec3 vertex_force(double t, PointsCRef x, PointsCRef v, int i) const;
+
+  /// The springs incident to one vertex: spring[k] (index into Model::springs) joins the vertex
+  /// to other[k], k < count, in increasing spring order.
+  struct Incidence {
+    const int* spring = nullptr;
+    const int* other = nullptr;
+    int count = 0;
+  };
+  /// The springs incident to vertex i (0 <= i < #V; not checked), from the CSR incidence built
+  /// by the constructor (valid while the System lives).
+  Incidence incident_springs(int i) const {
+    const int begin = spring_offsets_[static_cast<std::size_t>(i)];
+    return {spring_index_.data() + begin, spring_other_.data() + begin,
+            spring_offsets_[static_cast<std::size_t>(i) + 1] - begin};
+  }
   /// Per-spring strain (l - l0) / l0 (size #springs; 0 where l0 == 0).
   void strains(PointsCRef x, Eigen::VectorXd& strain) const;
 

@@ -69,4 +69,11 @@ void apply_pins(const System& system, double t, State& state) {
   }
 }
 
+Vec3 pin_acceleration(const Model& model, std::size_t k, double t) {
+  if (model.pin_paths.empty() || !model.pin_paths[k]) return Vec3::Zero();
+  const double d = std::sqrt(std::sqrt(std::numeric_limits<double>::epsilon())) * std::max(1.0, std::abs(t));
+  const PinPath& path = model.pin_paths[k];
+  return (path(t + d) - 2.0 * path(t) + path(t - d)) / (d * d);
+}
+
 }  // namespace animkit::cloth

@@ -71,4 +71,10 @@ std::unique_ptr<Integrator> make_integrator(IntegratorType type,
 /// Sets pinned vertices of `state` to their prescribed positions and velocities at time t.
 void apply_pins(const System& system, double t, State& state);
 
+/// Acceleration (m/s^2) of pinned[k] of `model` at time t: the second central difference
+/// (p(t + d) - 2 p(t) + p(t - d)) / d^2 of its path, d = eps^(1/4) max(1, |t|) (truncation
+/// O(d^2) and round-off O(eps / d^2) balance near 1e-8 relative to the path's scale); zero for a
+/// fixed pin. For the work of driven pins (Simulator's ledger).
+Vec3 pin_acceleration(const Model& model, std::size_t k, double t);
+
 }  // namespace animkit::cloth

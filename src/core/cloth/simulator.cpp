@@ -1,19 +1,43 @@
 // Simulator: integrator step, collisions, energy ledger and divergence detection
 // (see cloth/simulator.h).
 //
-// Energy ledger. After every step, with E_k kinetic, E_s spring (by type), E_g gravitational
-// potential, W the wind work and D the dissipated energy accumulated since t = 0:
-//   W += h/2 (P_wind(t_n) + P_wind(t_{n+1})),  D += h/2 (R(t_n) + R(t_{n+1})) + collision losses
-// (trapezoid rule; P_wind = System::wind_power, R = System::dissipation_rate), and
-//   total = E_k + E_s + E_g + D - W,
-// which is constant for the exact motion. Work done by driven pins is not in the ledger.
+// Energy ledger. After every step, with E_k = 1/2 sum m |v|^2 kinetic (pinned vertices
+// included), E_s = sum 1/2 ks (|p1 - p2| - l0)^2 spring (by type), E_g = -sum m g.x
+// gravitational potential, and accumulated since t = 0 the wind work W, the dissipated energy
+// D, the contact work W_c and the pin work W_p:
+//   W   += h/2 (P_wind(t_n) + P_wind(t_{n+1})),
+//   D   += h/2 (R(t_n) + R(t_{n+1})) + K_c,
+//   W_c += (E_s + E_g)(x after the collision pass) - (E_s + E_g)(x before it),
+//   W_p += h/2 (P_pin(t_n) + P_pin(t_{n+1})),
+// (trapezoid rule; P_wind = System::wind_power, R = System::dissipation_rate, K_c the kinetic
+// energy the collision pass removes, CollisionReport::friction_dissipated), and
+//   total = E_k + E_s + E_g + D - W - W_c - W_p,
+// which is constant for the exact motion: with the lecture's forces f = f_spring (elastic and
+// damping) + m g + wind + air damping and m a = f on the free vertices,
+//   d/dt (E_k + E_s + E_g) = P_wind - R + P_pin,
+//   P_pin = sum over driven pins p of f_pin . v_p,  f_pin = m_p a_p - f_p(x, v, t),
+// f_pin the force the pin must exert so that its vertex follows its path (a_p the path's
+// acceleration, pin_acceleration(); v_p its velocity, set by apply_pins; f_p the net force on
+// the vertex, System::vertex_force). A fixed pin has v_p = 0 and does no work: the pin work of a
+// model without driven pins is exactly 0 (not evaluated). The collision pass (CollisionSet::
+// resolve after the integrator's step) is an instantaneous map of the state: it moves vertices
+// out of obstacles, which changes E_s + E_g by the work of the contact forces along the
+// displacement (W_c, positive when the obstacle lifts the cloth or stretches its springs), and
+// cuts their velocities (K_c >= 0 into D). Both are booked exactly (to rounding), so what the
+// total still changes by is the integrator's error (and the trapezoid rule's, O(h^2), for W, D
+// and W_p). W_c is evaluated from the ContactLog of the pass: per moved vertex i, -m_i g.(x_i -
+// x_i,before), and per spring incident to a moved vertex (once: by its lower moved end)
+// 1/2 ks (l - l_before)(l + l_before - 2 l0), with l_before from the positions before the pass;
+// no obstacle, or no vertex moved, costs nothing. W_c is 0 without obstacles.
 //
 // Divergence. A step is rejected (state() stays the last valid state) when
 // - x or v has a non-finite entry ("non-finite state"),
 // - the largest spring strain exceeds limits().max_strain ("strain ..."), or
 // - total - total_0 > limits().energy_growth * scale ("energy growth ..."), or
 // - total_0 - total > limits().energy_loss * scale ("energy loss ...").
-// The two limits are separate so that a study can catch the small energy gain of a weakly unstable
+// (total the ledger total above, contact and pin work included: a cloth landing on an obstacle or
+// shaken by a driven pin keeps it, and only an unstable integration moves it). The two limits
+// are separate so that a study can catch the small energy gain of a weakly unstable
 // explicit step without flagging the large numerical dissipation of a stable implicit one.
 // The scale is a translation-invariant energy of the initial configuration,
 //   scale = E_k(0) + E_s(0) + M |g| L + 1/2 M |w|^2 (1 + |gust|)^2 + sum_s 1/2 ks_s (0.1 l0_s)^2,
@@ -79,6 +103,10 @@ Simulator::Simulator(Model model, const ForceField& field, IntegratorType integr
   staging_ = state_;
 
   wind_power_ = system_.wind_power(0.0, state_.x, state_.v);
+  for (std::size_t k = 0; k < model_.pin_paths.size(); ++k) {
+    if (model_.pin_paths[k]) driven_.push_back(k);
+  }
+  pin_power_ = pin_power();
   bool finite = true;
   energy_ = measure(StepReport{}, &dissipation_rate_, &finite, false);
   energy_.total = energy_.kinetic + energy_.spring[0] + energy_.spring[1] + energy_.spring[2] +
@@ -119,6 +147,40 @@ EnergyRecord Simulator::measure(const StepReport& report, double* dissipation_ra
   return r;
 }
 
+double Simulator::pin_power() const {
+  double power = 0.0;
+  for (const std::size_t k : driven_) {
+    const int p = model_.pinned[k];
+    const Vec3 force = model_.mass[p] * pin_acceleration(model_, k, state_.t) -
+                       system_.vertex_force(state_.t, state_.x, state_.v, p);
+    power += force.dot(state_.v.row(p).transpose());
+  }
+  return power;
+}
+
+double Simulator::projection_energy() const {
+  const ContactLog& log = contact_log_;
+  const Springs& sp = model_.springs;
+  const Vec3 g = system_.field().gravity;
+  double change = 0.0;
+  for (const int i : log.vertices) {
+    const Vec3 xi = state_.x.row(i), bi = log.before.row(i);
+    change -= model_.mass[i] * g.dot(xi - bi);
+    const System::Incidence inc = system_.incident_springs(i);
+    for (int k = 0; k < inc.count; ++k) {
+      const int j = inc.other[k];
+      const bool j_moved = log.moved[static_cast<std::size_t>(j)] != 0;
+      if (j_moved && j < i) continue;  // booked with j
+      const Vec3 xj = state_.x.row(j);
+      const Vec3 bj = j_moved ? Vec3(log.before.row(j)) : xj;
+      const auto s = static_cast<std::size_t>(inc.spring[k]);
+      const double l = (xi - xj).norm(), l_before = (bi - bj).norm();
+      change += 0.5 * sp.ks[s] * (l - l_before) * (l + l_before - 2.0 * sp.rest_length[s]);
+    }
+  }
+  return change;
+}
+
 bool Simulator::step() {
   if (status_.diverged) return false;
   require(limits_.energy_growth > 0.0, "Simulator: limits().energy_growth = ",
@@ -133,7 +195,8 @@ bool Simulator::step() {
   try {
     report = integrator_->step(system_, state_, h_);
     if (!collisions_.empty()) {
-      contact = collisions_.resolve(state_.x, state_.v, model_.mass, system_.pinned_mask());
+      contact = collisions_.resolve(state_.x, state_.v, model_.mass, system_.pinned_mask(),
+                                    &contact_log_);
     }
   } catch (...) {
     state_ = backup_;
@@ -165,8 +228,11 @@ bool Simulator::step() {
   r.wind_work = energy_.wind_work + 0.5 * dt * (wind_power_ + wind_power);
   r.dissipated = energy_.dissipated + 0.5 * dt * (dissipation_rate_ + dissipation_rate) +
                  contact.friction_dissipated;
+  r.contact_work = energy_.contact_work + (contact.contacts > 0 ? projection_energy() : 0.0);
+  const double pin_power = driven_.empty() ? 0.0 : this->pin_power();
+  r.pin_work = energy_.pin_work + (driven_.empty() ? 0.0 : 0.5 * dt * (pin_power_ + pin_power));
   r.total = r.kinetic + r.spring[0] + r.spring[1] + r.spring[2] + r.gravity + r.dissipated -
-            r.wind_work;
+            r.wind_work - r.contact_work - r.pin_work;
   const double drift = std::abs(r.total - total0_);
   r.relative_drift = drift / std::max(std::abs(total0_), energy_scale_);
 
@@ -200,6 +266,7 @@ bool Simulator::step() {
   report_ = report;
   wind_power_ = wind_power;
   dissipation_rate_ = dissipation_rate;
+  pin_power_ = pin_power;
   return true;
 }
 

@@ -20,7 +20,18 @@ struct EnergyRecord {
   double gravity = 0.0;        ///< -sum m g.x
   double wind_work = 0.0;      ///< work done by the wind since t = 0 (accumulated)
   double dissipated = 0.0;     ///< energy removed by damping and friction since t = 0 (accumulated)
-  double total = 0.0;          ///< kinetic + spring + gravity + dissipated - wind_work (conserved)
+  /// Energy the obstacles put into the cloth by moving vertices out of them since t = 0
+  /// (accumulated, signed): per step, the change of spring + gravity caused by the collision
+  /// pass's position projection (the kinetic energy it removes is in `dissipated`). 0 without
+  /// obstacles.
+  double contact_work = 0.0;
+  /// Work done on the cloth by driven pins since t = 0 (accumulated, signed): the trapezoid rule
+  /// over steps of P = sum over driven pins of f_pin . v_pin, f_pin = m a_pin - f_i(x, v) the
+  /// force the pin exerts (a_pin its path's acceleration, f_i the net spring, damping, gravity,
+  /// wind and air-damping force on the vertex). Exactly 0 when no pin is driven.
+  double pin_work = 0.0;
+  /// kinetic + spring + gravity + dissipated - wind_work - contact_work - pin_work (conserved)
+  double total = 0.0;
   double relative_drift = 0.0; ///< |total - total_0| / max(|total_0|, energy scale)
   double max_strain = 0.0;
   int iterations = 0;          ///< solver iterations of the step that produced this record
@@ -82,6 +93,11 @@ private:
   // the pass also copies state_.x and state_.v into staging_.
   EnergyRecord measure(const StepReport& report, double* dissipation_rate, bool* finite,
                        bool copy);
+  // Power of the driven pins at state_ (W; see EnergyRecord::pin_work), O(pin degrees).
+  double pin_power() const;
+  // Change of spring + gravity energy by the last collision pass (J), from contact_log_: the
+  // springs incident to the moved vertices (each once) and their gravity potential.
+  double projection_energy() const;
 
   Model model_;
   System system_;
@@ -104,6 +120,9 @@ private:
   double total0_ = 0.0;            // ledger total of the initial state
   double wind_power_ = 0.0;        // wind power at state_ (for the trapezoid rule)
   double dissipation_rate_ = 0.0;  // dissipation rate at state_
+  std::vector<std::size_t> driven_;  // entries k of model_.pinned with a path (built once)
+  double pin_power_ = 0.0;          // pin power at state_ (for the trapezoid rule)
+  ContactLog contact_log_;          // the vertices the last collision pass moved
   StepReport report_;
 };
 
