@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "common/cpu_features.h"
 #include "common/error.h"
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -258,14 +259,14 @@ __attribute__((target("avx512f"), optimize("fp-contract=off"))) void triangle_pa
 using GatherKernel = void (*)(const GatherPass&, Eigen::Index, Eigen::Index);
 GatherKernel vertex_kernel() {
 #if ANIMKIT_DIAGNOSTICS_AVX512
-  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  static const bool avx512 = cpu_allows(CpuFeature::Avx512f);
   if (avx512 && !force_scalar.load(std::memory_order_relaxed)) return vertex_pass_avx512;
 #endif
   return vertex_pass_scalar;
 }
 GatherKernel triangle_kernel() {
 #if ANIMKIT_DIAGNOSTICS_AVX512
-  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  static const bool avx512 = cpu_allows(CpuFeature::Avx512f);
   if (avx512 && !force_scalar.load(std::memory_order_relaxed)) return triangle_pass_avx512;
 #endif
   return triangle_pass_scalar;
@@ -274,7 +275,7 @@ GatherKernel triangle_kernel() {
 using SpringKernel = void (*)(const SpringPass&, Eigen::Index, Eigen::Index);
 SpringKernel spring_kernel() {
 #if ANIMKIT_DIAGNOSTICS_AVX512
-  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  static const bool avx512 = cpu_allows(CpuFeature::Avx512f);
   if (avx512 && !force_scalar.load(std::memory_order_relaxed)) return spring_pass_avx512;
 #endif
   return spring_pass_scalar;

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <tuple>
 
+#include "common/cpu_features.h"
 #include "common/error.h"
 
 #if defined(__x86_64__) || defined(__i386__)
@@ -287,12 +288,12 @@ namespace avx512 {
 }  // namespace avx512
 
 bool have_avx2() {
-  static const bool yes = __builtin_cpu_supports("avx2");
+  static const bool yes = cpu_allows(CpuFeature::Avx2);
   return yes;
 }
 
 bool have_avx512() {
-  static const bool yes = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
+  static const bool yes = cpu_allows(CpuFeature::Avx512f) && cpu_allows(CpuFeature::Avx512vl);
   return yes;
 }
 

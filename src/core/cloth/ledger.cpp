@@ -8,6 +8,7 @@
 #include <cstring>
 #include <limits>
 
+#include "common/cpu_features.h"
 #include "common/error.h"
 
 #if defined(__x86_64__) || defined(__i386__)
@@ -263,7 +264,7 @@ ANIMKIT_LEDGER_TARGET void vertex_chunk_avx512(const Cols& X, const Cols& V, con
 }
 
 bool have_avx512() {
-  static const bool yes = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("fma");
+  static const bool yes = cpu_allows(CpuFeature::Avx512f) && cpu_allows(CpuFeature::Fma);
   return yes;
 }
 

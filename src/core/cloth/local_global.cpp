@@ -16,6 +16,7 @@
 #include <cstring>
 
 #include "cloth/sparse_llt3.h"
+#include "common/cpu_features.h"
 #include "common/error.h"
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -152,7 +153,7 @@ __attribute__((target("avx512f"), optimize("fp-contract=off"))) double project_a
 using ProjectKernel = double (*)(const SpringData&, int, int);
 ProjectKernel project_kernel(bool scalar) {
 #if ANIMKIT_LOCAL_AVX512
-  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  static const bool avx512 = cpu_allows(CpuFeature::Avx512f);
   if (avx512 && !scalar) return project_avx512;
 #endif
   (void)scalar;

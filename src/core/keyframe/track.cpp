@@ -9,6 +9,7 @@
 #include <immintrin.h>
 #endif
 
+#include "common/cpu_features.h"
 #include "common/error.h"
 #include "keyframe/bezier.h"
 #include "keyframe/tangents.h"
@@ -324,7 +325,7 @@ inline bool scalar_inside(const Table& tb, int n, double t, double* out, int& k)
 #if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
 #define ANIMKIT_TRACK_AVX2 1
 bool cpu_has_avx2() {
-  static const bool has = __builtin_cpu_supports("avx2");
+  static const bool has = cpu_allows(CpuFeature::Avx2);
   return has;
 }
 

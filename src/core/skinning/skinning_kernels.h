@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "common/cpu_features.h"
 #include "common/error.h"
 #include "skinning/skin_weights.h"
 
@@ -65,10 +66,11 @@ auto view_of(Ref& r) {
   return View<Scalar>{r.data(), row_major ? r.outerStride() : 1, row_major ? 1 : r.outerStride()};
 }
 
-/// True when the CPU has AVX2 and FMA (x86-64-v3): the kernels then run a copy compiled for them.
+/// True when the core may use AVX2 and FMA (x86-64-v3; common/cpu_features.h): the kernels then
+/// run a copy compiled for them.
 inline bool cpu_has_avx2_fma() {
 #if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
-  static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  static const bool has = cpu_allows(CpuFeature::Avx2) && cpu_allows(CpuFeature::Fma);
   return has;
 #else
   return false;
