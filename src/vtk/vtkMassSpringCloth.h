@@ -33,9 +33,13 @@
  * shallow copy, a cached time step, a Python reference) is never overwritten.
  * Output port 1: a vtkTable with one row per output frame from 0 up to the requested one, columns
  * Time (s), Kinetic, StructuralPotential, ShearPotential, BendPotential, GravityPotential, WindWork,
- * Dissipated, Total (J; Total = Kinetic + potentials + Dissipated - WindWork, conserved by the
- * exact motion), RelativeDrift, MaxStrain, Iterations (solver iterations summed over the frame's
- * steps) and Residual (largest final residual among them).
+ * ContactWork (energy the obstacles put in by moving vertices out of them: the change of the spring
+ * and gravity potentials by each step's collision projection, accumulated; the kinetic energy the
+ * contacts remove is in Dissipated), PinWork (work of driven pins, accumulated; 0 here, the filter's
+ * pins are fixed), Dissipated, Total (J; Total = Kinetic + potentials + Dissipated - WindWork -
+ * ContactWork - PinWork, conserved by the exact motion: what it changes by is the integrator's
+ * error), RelativeDrift, MaxStrain, Iterations (solver iterations summed over the frame's steps)
+ * and Residual (largest final residual among them).
  *
  * Time: frame k is the state at t_k = k * Substeps * TimeStep, k = 0..NumberOfFrames, advertised
  * as TIME_STEPS and TIME_RANGE. A request for time t shows the last frame with t_k <= t (no time

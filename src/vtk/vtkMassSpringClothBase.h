@@ -11,6 +11,9 @@
  * of input port 1 and the GroundPlane and Sphere obstacles. Time: frame k is the state at
  * t_k = k * Substeps * TimeStep, k = 0..NumberOfFrames, advertised as TIME_STEPS and TIME_RANGE
  * on both output ports. The inputs are requested whole (piece 0 of 1) and without a time.
+ * Port 1's energy table books the obstacles' work (ContactWork: the potential energy each step's
+ * collision projection adds) and the pins' work (PinWork, 0 for the fixed pins of these scenes) in
+ * its Total (columns: see vtkMassSpringCloth, animkit::cloth::EnergyRecord).
  *
  * The scene and one frame cache per integrator are kept between requests and rebuilt only when a
  * setting that changes the simulated frames (compared by value, so toggling the abort flags keeps

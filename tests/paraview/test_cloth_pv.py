@@ -23,8 +23,8 @@ SetActiveSource(None)
 pxm = servermanager.ProxyManager()
 
 ENERGY_COLUMNS = ["Time", "Kinetic", "StructuralPotential", "ShearPotential", "BendPotential",
-                  "GravityPotential", "WindWork", "Dissipated", "Total", "RelativeDrift", "MaxStrain",
-                  "Iterations", "Residual"]
+                  "GravityPotential", "WindWork", "ContactWork", "PinWork", "Dissipated", "Total", "RelativeDrift",
+                  "MaxStrain", "Iterations", "Residual"]
 
 
 def fetch(proxy, time, port=0):
@@ -226,6 +226,8 @@ for name in ("Time", "Kinetic", "StructuralPotential", "ShearPotential", "BendPo
     expected = np.array([r[name] for r in rows])
     check_close(got[name], expected, 1e-12 + 1e-10 * np.max(np.abs(expected)), "energy column %s" % name)
 check_close(got["WindWork"], np.zeros(frames + 1), 0.0, "WindWork without wind")
+check_close(got["ContactWork"], np.zeros(frames + 1), 0.0, "ContactWork without obstacles")
+check_close(got["PinWork"], np.zeros(frames + 1), 0.0, "PinWork of fixed pins")
 drift = np.abs(got["Total"] - got["Total"][0])
 ratio = drift[1:] / got["RelativeDrift"][1:]
 check_close(ratio, np.full(frames, ratio[0]), 1e-9 * ratio[0], "RelativeDrift = |Total - Total_0| / scale")
@@ -271,6 +273,30 @@ previous = steps_taken(cloth)
 scene.GoToFirst()
 Render(view)
 check(steps_taken(cloth) == previous, "going back cost steps")
+
+# ---- landing on the ground: Total books ContactWork and stays flat -------------------------------
+SetActiveSource(None)  # a source of its own grid, not a filter of the active cloth
+land = MassSpringCloth()  # noqa: F821
+land.Integrator = "RK4"
+land.Resolution = [5, 4]
+land.Size = [0.4, 0.3]
+land.Pins = "None"
+land.TimeStep = 5e-4
+land.Substeps = 20
+land.NumberOfFrames = 30
+land.Thickness = 0.005
+land.GroundPlane = 1
+land.GroundOrigin = [0.0, 0.0, -0.05]
+land.GroundNormal = [0.3, 0.0, 1.0]
+tab = columns(fetch(land, 30 * 20 * 5e-4, port=1))
+touched = np.nonzero(tab["ContactWork"] != 0.0)[0]
+check(touched.size > 0 and touched[0] > 1, "the cloth did not land after frame 1: %s" % touched)
+k0 = touched[0] - 1
+booked = np.max(np.abs(tab["Total"][k0:] - tab["Total"][k0]))
+unbooked = np.max(np.abs(tab["Total"][k0:] + tab["ContactWork"][k0:] - tab["Total"][k0]))
+check(10.0 * booked < unbooked, "landing: Total moved by %g J, %g J without ContactWork" % (booked, unbooked))
+Delete(land)
+del land
 
 # ---- the two-mass exercise against the closed form ---------------------------------------------
 m1, m2, k2, d2, l, s2, v1, v2 = 0.4, 0.6, 25.0, 0.1, 1.0, 0.7, 0.3, -0.2

@@ -16,8 +16,8 @@ from vtkmodules.vtkFiltersSources import vtkLineSource, vtkPlaneSource, vtkSpher
 from vtk_errors import ErrorObserver
 
 ENERGY_COLUMNS = ["Time", "Kinetic", "StructuralPotential", "ShearPotential", "BendPotential",
-                  "GravityPotential", "WindWork", "Dissipated", "Total", "RelativeDrift", "MaxStrain",
-                  "Iterations", "Residual"]
+                  "GravityPotential", "WindWork", "ContactWork", "PinWork", "Dissipated", "Total", "RelativeDrift",
+                  "MaxStrain", "Iterations", "Residual"]
 
 
 def points(pd):
@@ -96,8 +96,10 @@ def test_source_outputs_cloth_arrays_and_energy_table():
     cols = table_columns(table)
     np.testing.assert_allclose(cols["Time"], [0.0, 0.01, 0.02, 0.03], rtol=0, atol=1e-15)
     parts = (cols["Kinetic"] + cols["StructuralPotential"] + cols["ShearPotential"] + cols["BendPotential"]
-             + cols["GravityPotential"] + cols["Dissipated"] - cols["WindWork"])
+             + cols["GravityPotential"] + cols["Dissipated"] - cols["WindWork"] - cols["ContactWork"] - cols["PinWork"])
     np.testing.assert_allclose(cols["Total"], parts, rtol=0, atol=1e-12)
+    # No obstacles, fixed pins: neither does work.
+    assert np.all(cols["ContactWork"] == 0.0) and np.all(cols["PinWork"] == 0.0)
     # The two top corners are pinned (vertex (i, j) has index i * nx + j, top row i = ny - 1).
     pinned = point_array(cloth, "Pinned")
     assert list(np.nonzero(pinned)[0]) == [15, 19]
@@ -414,6 +416,29 @@ def test_obstacles_keep_the_cloth_outside():
     assert np.min(x[:, 2]) < -0.3  # the cloth did fall onto the obstacles
 
 
+def test_contact_work_keeps_the_total_flat_when_the_cloth_lands():
+    """RK4, a cloth falling edge first onto a tilted ground: Total, which books the ContactWork of
+    the collision projection, stays flat across the landing; leaving ContactWork out it would move
+    by far more (the projection's lift and the stretch of the springs at the edge)."""
+    f = small_cloth(Pins=0, NumberOfFrames=30, TimeStep=5e-4, Substeps=20, Thickness=0.005, GroundPlane=1,
+                    GroundOrigin=(0, 0, -0.05), GroundNormal=(0.3, 0, 1))
+    f.SetIntegratorToRK4()
+    cloth, table = update_frame(f, 30)
+    assert field_string(cloth, "Status") == "ok"
+    cols = table_columns(table)
+    assert np.all(cols["PinWork"] == 0.0)
+    touched = np.nonzero(cols["ContactWork"] != 0.0)[0]
+    assert touched.size > 0 and touched[0] > 1, touched
+    k0 = touched[0] - 1  # the last frame before the first contact
+    booked = np.max(np.abs(cols["Total"][k0:] - cols["Total"][k0]))
+    unbooked = np.max(np.abs(cols["Total"][k0:] + cols["ContactWork"][k0:] - cols["Total"][k0]))
+    assert cols["ContactWork"][-1] > 0.0
+    assert 10.0 * booked < unbooked, (booked, unbooked)
+    parts = (cols["Kinetic"] + cols["StructuralPotential"] + cols["ShearPotential"] + cols["BendPotential"]
+             + cols["GravityPotential"] + cols["Dissipated"] - cols["WindWork"] - cols["ContactWork"] - cols["PinWork"])
+    np.testing.assert_allclose(cols["Total"], parts, rtol=0, atol=1e-12)
+
+
 def test_huge_explicit_euler_step_diverges_and_earlier_frames_stay_valid():
     f = small_cloth(TimeStep=4e-3, Substeps=5)
     f.SetIntegratorToExplicitEuler()
@@ -449,7 +474,7 @@ def test_comparison_runs_each_integrator_from_one_initial_state():
     for name in names:
         for col in ENERGY_COLUMNS[1:]:
             assert col + "_" + name in cols, col + "_" + name
-    assert table.GetNumberOfColumns() == 1 + 5 * 12
+    assert table.GetNumberOfColumns() == 1 + 5 * (len(ENERGY_COLUMNS) - 1)
     statuses = table.GetFieldData().GetAbstractArray("Status")
     assert statuses.GetNumberOfValues() == 5
     # Explicit Euler at this step diverges: NaN after its last valid frame, the others go on.
@@ -474,7 +499,7 @@ def test_comparison_runs_each_integrator_from_one_initial_state():
     c.UpdateTimeStep(0.1)
     blocks = c.GetOutputDataObject(0)
     assert blocks.GetNumberOfBlocks() == 2
-    assert c.GetOutputDataObject(1).GetNumberOfColumns() == 1 + 2 * 12
+    assert c.GetOutputDataObject(1).GetNumberOfColumns() == 1 + 2 * (len(ENERGY_COLUMNS) - 1)
 
 
 # ---- bad input: an error naming the problem, an empty output, no crash -------------------------
@@ -643,7 +668,7 @@ def test_demo_writes_a_readable_series_csv_and_plot(tmp_path):
     assert rows[0] == ENERGY_COLUMNS
     assert len(rows) == 3
     np.testing.assert_allclose([float(v) for v in rows[-1]],
-                               [table.GetValue(1, c).ToDouble() for c in range(13)], rtol=1e-15)
+                               [table.GetValue(1, c).ToDouble() for c in range(len(ENERGY_COLUMNS))], rtol=1e-15)
     with open(written["plot"], "rb") as fh:
         png = fh.read()
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 20000

@@ -99,6 +99,8 @@ def plot_energy(path, table, status):
     top.plot(t, springs, label="springs (structural + shear + bend)")
     top.plot(t, gravity, label="gravity (relative to t = 0)")
     top.plot(t, col["WindWork"], label="work done by the wind")
+    top.plot(t, col["ContactWork"], label="work done by the obstacles (contact projection)")
+    top.plot(t, col["PinWork"], label="work done by driven pins")
     top.plot(t, col["Dissipated"], label="dissipated (damping, friction)")
     top.plot(t, col["Total"] - col["Total"][0], "k--", label="ledger total - total(0)")
     top.set_ylabel("energy (J)")

@@ -87,6 +87,7 @@ def _edges(values):
 ENERGY_TERMS = [("Kinetic", "kinetic"), ("StructuralPotential", "structural springs"),
                 ("ShearPotential", "shear springs"), ("BendPotential", "bend springs"),
                 ("GravityPotential", "gravity"), ("Dissipated", "dissipated"), ("WindWork", "wind work (-)"),
+                ("ContactWork", "contact work (-)"), ("PinWork", "pin work (-)"),
                 ("Total", "total (ledger)")]
 
 

@@ -93,18 +93,20 @@ public:
   Vec3 vertex_force(double t, PointsCRef x, PointsCRef v, int i) const;
 
   /// The springs incident to one vertex: spring[k] (index into Model::springs) joins the vertex
-  /// to other[k], k < count, in increasing spring order.
+  /// to other[k], k < count, in increasing spring order; they are the entries [first,
+  /// first + count) of the incidence of all vertices (2 #springs entries, vertex by vertex).
   struct Incidence {
     const int* spring = nullptr;
     const int* other = nullptr;
     int count = 0;
+    int first = 0;
   };
   /// The springs incident to vertex i (0 <= i < #V; not checked), from the CSR incidence built
   /// by the constructor (valid while the System lives).
   Incidence incident_springs(int i) const {
     const int begin = spring_offsets_[static_cast<std::size_t>(i)];
     return {spring_index_.data() + begin, spring_other_.data() + begin,
-            spring_offsets_[static_cast<std::size_t>(i) + 1] - begin};
+            spring_offsets_[static_cast<std::size_t>(i) + 1] - begin, begin};
   }
   /// Per-spring strain (l - l0) / l0 (size #springs; 0 where l0 == 0).
   void strains(PointsCRef x, Eigen::VectorXd& strain) const;

@@ -27,8 +27,15 @@
 // total still changes by is the integrator's error (and the trapezoid rule's, O(h^2), for W, D
 // and W_p). W_c is evaluated from the ContactLog of the pass: per moved vertex i, -m_i g.(x_i -
 // x_i,before), and per spring incident to a moved vertex (once: by its lower moved end)
-// 1/2 ks (l - l_before)(l + l_before - 2 l0), with l_before from the positions before the pass;
-// no obstacle, or no vertex moved, costs nothing. W_c is 0 without obstacles.
+// 1/2 ks (l - l_before)(l + l_before - 2 l0), with l_before from the positions before the pass,
+// through a copy of the System's incidence made once per Simulator (the springs to higher
+// vertices first, with their 1/2 ks and 2 l0). The sum runs over fixed blocks of the moved
+// vertices (in parallel from 1025 on) and, within a block, in 8 lanes (term k of a batch in lane
+// k mod 8, the AVX-512 kernel's order, which the scalar kernel follows), blocks combined in order:
+// bitwise independent of the thread count. Its cost is that of the incident springs: nothing
+// without obstacles, or when no vertex moved (W_c is then unchanged; 0 without obstacles);
+// measured at 60-70% of a symplectic Euler step with 2700 of 4096 vertices in contact. The pin
+// power costs one vertex_force per driven pin and step (not evaluated without driven pins).
 //
 // Divergence. A step is rejected (state() stays the last valid state) when
 // - x or v has a non-finite entry ("non-finite state"),
@@ -56,12 +63,19 @@
 // backup_ back into state_. No separate copy per step.
 #include "cloth/simulator.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
 #include "cloth/ledger.h"
+#include "common/cpu_features.h"
 #include "common/error.h"
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 namespace animkit::cloth {
 
@@ -105,6 +119,28 @@ Simulator::Simulator(Model model, const ForceField& field, IntegratorType integr
   wind_power_ = system_.wind_power(0.0, state_.x, state_.v);
   for (std::size_t k = 0; k < model_.pin_paths.size(); ++k) {
     if (model_.pin_paths[k]) driven_.push_back(k);
+  }
+  // The System's incidence reordered per vertex, springs to higher vertices first, with their
+  // 1/2 ks and 2 l0 (for projection_energy).
+  const std::size_t entries = 2 * model_.springs.size();
+  incident_other_.resize(entries);
+  incident_half_ks_.resize(entries);
+  incident_twice_rest_.resize(entries);
+  incident_upper_.assign(static_cast<std::size_t>(model_.num_vertices()), 0);
+  for (int i = 0; i < model_.num_vertices(); ++i) {
+    const System::Incidence inc = system_.incident_springs(i);
+    auto e = static_cast<std::size_t>(inc.first);
+    for (const bool upper : {true, false}) {
+      for (int k = 0; k < inc.count; ++k) {
+        if ((inc.other[k] > i) != upper) continue;
+        const auto s = static_cast<std::size_t>(inc.spring[k]);
+        incident_other_[e] = inc.other[k];
+        incident_half_ks_[e] = 0.5 * model_.springs.ks[s];
+        incident_twice_rest_[e] = 2.0 * model_.springs.rest_length[s];
+        ++e;
+        if (upper) ++incident_upper_[static_cast<std::size_t>(i)];
+      }
+    }
   }
   pin_power_ = pin_power();
   bool finite = true;
@@ -158,26 +194,146 @@ double Simulator::pin_power() const {
   return power;
 }
 
-double Simulator::projection_energy() const {
-  const ContactLog& log = contact_log_;
-  const Springs& sp = model_.springs;
-  const Vec3 g = system_.field().gravity;
-  double change = 0.0;
-  for (const int i : log.vertices) {
-    const Vec3 xi = state_.x.row(i), bi = log.before.row(i);
-    change -= model_.mass[i] * g.dot(xi - bi);
-    const System::Incidence inc = system_.incident_springs(i);
-    for (int k = 0; k < inc.count; ++k) {
-      const int j = inc.other[k];
-      const bool j_moved = log.moved[static_cast<std::size_t>(j)] != 0;
-      if (j_moved && j < i) continue;  // booked with j
-      const Vec3 xj = state_.x.row(j);
-      const Vec3 bj = j_moved ? Vec3(log.before.row(j)) : xj;
-      const auto s = static_cast<std::size_t>(inc.spring[k]);
-      const double l = (xi - xj).norm(), l_before = (bi - bj).norm();
-      change += 0.5 * sp.ks[s] * (l - l_before) * (l + l_before - 2.0 * sp.rest_length[s]);
-    }
+namespace {
+
+// Springs whose energy change 1/2 ks (l - l_b)(l + l_b - 2 l0) is summed together: their squared
+// lengths after (d2) and before (b2) the collision pass, so that the square roots run 8 at a time.
+struct SpringBatch {
+  static constexpr int kSize = 256;  // a multiple of the 8 lanes
+  alignas(64) double d2[kSize], b2[kSize], weight[kSize], twice_rest[kSize];
+  int n = 0;
+};
+
+// Sum of the batch's terms in 8 lanes (term k into lane k mod 8, lanes summed 0..7 in order),
+// so that the scalar and the AVX-512 kernel agree bitwise (no contraction into FMA).
+double batch_sum_scalar(const SpringBatch& b) {
+  double lane[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  for (int k = 0; k < b.n; ++k) {
+    const double l = std::sqrt(b.d2[k]), lb = std::sqrt(b.b2[k]);
+    lane[k % 8] += b.weight[k] * (l - lb) * (l + lb - b.twice_rest[k]);
   }
+  double sum = 0.0;
+  for (const double x : lane) sum += x;
+  return sum;
+}
+
+#if defined(__x86_64__)
+__attribute__((target("avx512f"), optimize("fp-contract=off"))) double batch_sum_avx512(
+    SpringBatch& b) {
+  for (int k = b.n; k % 8 != 0; ++k) {  // pad the last vector with zero terms
+    b.d2[k] = b.b2[k] = b.weight[k] = b.twice_rest[k] = 0.0;
+  }
+  __m512d acc = _mm512_setzero_pd();
+  for (int k = 0; k < b.n; k += 8) {
+    const __m512d l = _mm512_maskz_sqrt_pd(0xFF, _mm512_load_pd(b.d2 + k));
+    const __m512d lb = _mm512_maskz_sqrt_pd(0xFF, _mm512_load_pd(b.b2 + k));
+    const __m512d term = _mm512_mul_pd(
+        _mm512_mul_pd(_mm512_load_pd(b.weight + k), _mm512_sub_pd(l, lb)),
+        _mm512_sub_pd(_mm512_add_pd(l, lb), _mm512_load_pd(b.twice_rest + k)));
+    acc = _mm512_add_pd(acc, term);
+  }
+  alignas(64) double lane[8];
+  _mm512_store_pd(lane, acc);
+  double sum = 0.0;
+  for (const double x : lane) sum += x;
+  return sum;
+}
+
+bool have_avx512() {
+  static const bool yes = cpu_allows(CpuFeature::Avx512f);
+  return yes;
+}
+#endif
+
+// The batch's energy change (J); empties it.
+double flush(SpringBatch& b) {
+  if (b.n == 0) return 0.0;
+#if defined(__x86_64__)
+  const double sum = have_avx512() ? batch_sum_avx512(b) : batch_sum_scalar(b);
+#else
+  const double sum = batch_sum_scalar(b);
+#endif
+  b.n = 0;
+  return sum;
+}
+
+}  // namespace
+
+double Simulator::projection_energy() const {
+  // Every spring incident to a moved vertex, once: from its lower moved end. Per moved vertex i,
+  // the springs to higher vertices j (their position before the pass from the log's rows if j
+  // moved, else from x: no branch), then those to lower j that did not move (j that moved booked
+  // them; in a contact patch that branch is predictable). The moved vertices are cut into at most
+  // kBlocks blocks of at least kBlockMin, depending only on their number, summed in parallel and
+  // combined in order: the result does not depend on the thread count.
+  constexpr int kBlocks = 8;
+  constexpr std::size_t kBlockMin = 1024;
+  const ContactLog& log = contact_log_;
+  const Vec3 g = system_.field().gravity;
+  const double* x[3];
+  const double* before[3];
+  for (int c = 0; c < 3; ++c) {
+    x[c] = state_.x.data() + c * state_.x.outerStride();
+    before[c] = log.before.data() + c * log.before.outerStride();
+  }
+  const std::uint8_t* moved = log.moved.data();
+  const std::size_t count = log.vertices.size();
+  const std::size_t block = std::max(kBlockMin, (count + kBlocks - 1) / kBlocks);
+  const int blocks = static_cast<int>((count + block - 1) / block);
+  std::array<double, kBlocks> partial{};
+#pragma omp parallel for schedule(static) if (blocks > 1)
+  for (int bi = 0; bi < blocks; ++bi) {
+    double gravity = 0.0, springs = 0.0;
+    SpringBatch batch;
+    auto add = [&](double d2, double b2, std::size_t e) {
+      const int n = batch.n;
+      batch.d2[n] = d2;
+      batch.b2[n] = b2;
+      batch.weight[n] = incident_half_ks_[e];
+      batch.twice_rest[n] = incident_twice_rest_[e];
+      if (++batch.n == SpringBatch::kSize) springs += flush(batch);
+    };
+    const std::size_t stop = std::min(count, (static_cast<std::size_t>(bi) + 1) * block);
+    for (std::size_t v = static_cast<std::size_t>(bi) * block; v < stop; ++v) {
+      const int i = log.vertices[v];
+      const double xi[3] = {x[0][i], x[1][i], x[2][i]};
+      const double bi_[3] = {before[0][i], before[1][i], before[2][i]};
+      gravity -= model_.mass[i] *
+                 (g[0] * (xi[0] - bi_[0]) + g[1] * (xi[1] - bi_[1]) + g[2] * (xi[2] - bi_[2]));
+      const System::Incidence inc = system_.incident_springs(i);
+      const auto first = static_cast<std::size_t>(inc.first);
+      const std::size_t upper =
+          first + static_cast<std::size_t>(incident_upper_[static_cast<std::size_t>(i)]);
+      const std::size_t end = first + static_cast<std::size_t>(inc.count);
+      for (std::size_t e = first; e < upper; ++e) {
+        const int j = incident_other_[e];
+        const bool j_moved = moved[j] != 0;
+        double d2 = 0.0, b2 = 0.0;
+        for (int c = 0; c < 3; ++c) {
+          const double d = xi[c] - x[c][j];
+          const double b = bi_[c] - (j_moved ? before[c] : x[c])[j];
+          d2 += d * d;
+          b2 += b * b;
+        }
+        add(d2, b2, e);
+      }
+      for (std::size_t e = upper; e < end; ++e) {
+        const int j = incident_other_[e];
+        if (moved[j]) continue;  // booked with j
+        double d2 = 0.0, b2 = 0.0;
+        for (int c = 0; c < 3; ++c) {
+          const double d = xi[c] - x[c][j];
+          const double b = bi_[c] - x[c][j];
+          d2 += d * d;
+          b2 += b * b;
+        }
+        add(d2, b2, e);
+      }
+    }
+    partial[static_cast<std::size_t>(bi)] = gravity + (springs + flush(batch));
+  }
+  double change = 0.0;
+  for (int bi = 0; bi < blocks; ++bi) change += partial[static_cast<std::size_t>(bi)];
   return change;
 }
 

@@ -123,6 +123,11 @@ private:
   std::vector<std::size_t> driven_;  // entries k of model_.pinned with a path (built once)
   double pin_power_ = 0.0;          // pin power at state_ (for the trapezoid rule)
   ContactLog contact_log_;          // the vertices the last collision pass moved
+  // The System's vertex-to-spring incidence with each vertex's entries reordered (springs to
+  // higher vertices first, incident_upper_[i] of them): the other vertex, 1/2 ks and 2 l0 of
+  // each entry, built once, read in sequence by projection_energy.
+  std::vector<int> incident_other_, incident_upper_;
+  std::vector<double> incident_half_ks_, incident_twice_rest_;
   StepReport report_;
 };
 

@@ -812,14 +812,19 @@ inline void fill_cloth(vtkPolyData* out, const ClothScene& scene, const cloth::S
   ClothOutput().fill(out, scene, system, frame, frame_index, status, steps_taken);
 }
 
-/// Names of the energy table's columns, in order (the filters' public output).
+/// Names of the energy table's columns, in order (the filters' public output). ContactWork and
+/// PinWork are cloth::EnergyRecord::contact_work and pin_work (J, accumulated since t = 0), and
+/// Total = Kinetic + potentials + Dissipated - WindWork - ContactWork - PinWork.
 inline const std::vector<std::string>& energy_columns() {
   static const std::vector<std::string> names = {
-      "Time",         "Kinetic",  "StructuralPotential", "ShearPotential", "BendPotential",
-      "GravityPotential", "WindWork", "Dissipated",    "Total",          "RelativeDrift",
-      "MaxStrain",    "Iterations", "Residual"};
+      "Time",          "Kinetic",     "StructuralPotential", "ShearPotential", "BendPotential",
+      "GravityPotential", "WindWork", "ContactWork",         "PinWork",        "Dissipated",
+      "Total",         "RelativeDrift", "MaxStrain",         "Iterations",     "Residual"};
   return names;
 }
+
+/// Index of the Iterations column in energy_columns().
+constexpr std::size_t kIterationsColumn = 13;
 
 /// Value of column `c` (an index into energy_columns()) for `frame`.
 inline double energy_value(const Frame& frame, std::size_t c) {
@@ -832,11 +837,13 @@ inline double energy_value(const Frame& frame, std::size_t c) {
     case 4: return e.spring[2];
     case 5: return e.gravity;
     case 6: return e.wind_work;
-    case 7: return e.dissipated;
-    case 8: return e.total;
-    case 9: return e.relative_drift;
-    case 10: return e.max_strain;
-    case 11: return static_cast<double>(frame.iterations);
+    case 7: return e.contact_work;
+    case 8: return e.pin_work;
+    case 9: return e.dissipated;
+    case 10: return e.total;
+    case 11: return e.relative_drift;
+    case 12: return e.max_strain;
+    case kIterationsColumn: return static_cast<double>(frame.iterations);
     default: return frame.residual;
   }
 }
@@ -849,7 +856,7 @@ inline void add_energy_columns(vtkTable* table, const FrameCache& cache, int las
   const auto& names = energy_columns();
   for (std::size_t c = with_time ? 0 : 1; c < names.size(); ++c) {
     const std::string name = names[c] + suffix;
-    if (c == 11 && suffix.empty()) {
+    if (c == kIterationsColumn && suffix.empty()) {
       vtkNew<vtkIntArray> a;
       a->SetName(name.c_str());
       a->SetNumberOfTuples(rows);

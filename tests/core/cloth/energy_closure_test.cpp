@@ -306,14 +306,7 @@ TEST(ClothEnergyClosure, VertexForceIsTheRowOfForces) {
   test::HandGrid g;
   g.kd = 0.3;
   const Model model = test::jittered_grid(g, 7u, 0.02);
-  ForceField field;
-  field.wind = Vec3(1.0, -0.5, 2.0);
-  field.drag_coefficient = 1.2;
-  field.lift_coefficient = 0.4;
-  field.gust_amplitude = 0.3;
-  field.gust_frequency = 1.5;
-  field.air_damping = 0.2;
-  const System system(model, field);
+  const System system(model, test::gusty_wind_field());
   Points f(model.x0.rows(), 3);
   const double t = 0.37;
   system.forces(t, model.x0, model.v0, f);
@@ -325,12 +318,18 @@ TEST(ClothEnergyClosure, VertexForceIsTheRowOfForces) {
 
 TEST(ClothEnergyClosure, SameLedgerForOneAndTwoThreads) {
   // The contact and pin work are sums in a fixed order: bitwise the same for any thread count.
+  // The cloth starts 0.1 m deep in the sphere: the first pass moves more than 1024 vertices (the
+  // contact work's parallel blocks).
   test::HandGrid g;
   g.nx = g.ny = 65;  // 4225 vertices: the parallel paths are taken
   g.spacing = 1.0 / 64.0;
-  g.z = 0.502;
+  g.z = 0.4;
   g.kd = 0.1;
   Model model = test::hand_grid(g);
+  const Vec3 center(0.5, 0.5, 0.0);
+  int inside = 0;
+  for (Eigen::Index i = 0; i < model.x0.rows(); ++i) inside += (model.x0.row(i).transpose() - center).norm() < 0.505;
+  EXPECT_GT(inside, 1024);
   model.pin_paths.resize(model.pinned.size());
   const Vec3 start = model.x0.row(model.pinned[0]).transpose();
   model.pin_paths[0] = [start](double t) { return Vec3(start + Vec3(0.0, 0.0, 0.05 * std::sin(9.0 * t))); };
@@ -339,7 +338,7 @@ TEST(ClothEnergyClosure, SameLedgerForOneAndTwoThreads) {
     omp_set_num_threads(threads);
     auto sim = std::make_unique<Simulator>(model, ForceField{}, IntegratorType::SymplecticEuler, 2e-4);
     sim->collisions().thickness = 0.005;
-    sim->collisions().add(make_sphere(Vec3(0.5, 0.5, 0.0), 0.5));
+    sim->collisions().add(make_sphere(center, 0.5));
     sim->run(20);
     return sim;
   };
