@@ -13,7 +13,9 @@
 // energy the collision pass removes, CollisionReport::friction_dissipated), and
 //   total = E_k + E_s + E_g + D - W - W_c - W_p,
 // which is constant for the exact motion: with the lecture's forces f = f_spring (elastic and
-// damping) + m g + wind + air damping and m a = f on the free vertices,
+// damping) + m g + wind + air damping and m a = f on the free vertices (the lecture counts
+// collisions with gravity and wind among the external forces: like the wind's, the work of the
+// contacts and of the pins, which act from outside the mass-spring system, is booked),
 //   d/dt (E_k + E_s + E_g) = P_wind - R + P_pin,
 //   P_pin = sum over driven pins p of f_pin . v_p,  f_pin = m_p a_p - f_p(x, v, t),
 // f_pin the force the pin must exert so that its vertex follows its path (a_p the path's
@@ -34,8 +36,9 @@
 // k mod 8, the AVX-512 kernel's order, which the scalar kernel follows), blocks combined in order:
 // bitwise independent of the thread count. Its cost is that of the incident springs: nothing
 // without obstacles, or when no vertex moved (W_c is then unchanged; 0 without obstacles);
-// measured at 60-70% of a symplectic Euler step with 2700 of 4096 vertices in contact. The pin
-// power costs one vertex_force per driven pin and step (not evaluated without driven pins).
+// about 50 ns per moved vertex (a 64 x 64 cloth on a sphere, 2700 vertices in contact: symplectic
+// Euler steps of 197 us grow to 340 us on one thread). The pin power costs one vertex_force per
+// driven pin and step (not evaluated without driven pins).
 //
 // Divergence. A step is rejected (state() stays the last valid state) when
 // - x or v has a non-finite entry ("non-finite state"),

@@ -45,19 +45,6 @@ inline double mechanical_energy(const cloth::System& system, const cloth::State&
   return kinetic + system.potentials(s.x).total();
 }
 
-/// A force field with everything on: gravity, wind (1, 0.5, 2) m/s with drag 1.0 and lift 0.4,
-/// gusts of relative amplitude 0.3 at 2 Hz, air damping 0.2 1/s.
-inline cloth::ForceField gusty_wind_field() {
-  cloth::ForceField field;
-  field.wind = Vec3(1.0, 0.5, 2.0);
-  field.drag_coefficient = 1.0;
-  field.lift_coefficient = 0.4;
-  field.gust_amplitude = 0.3;
-  field.gust_frequency = 2.0;
-  field.air_damping = 0.2;
-  return field;
-}
-
 /// One spring along x (rest length 1 m, ks 100 N/m, undamped) between vertex 0, pinned at the
 /// origin, and vertex 1 (1 kg) at x = 1.5 m moving at 2 m/s along x: a linear oscillator of
 /// omega = sqrt(ks / m) = 10 rad/s that stays on the x axis.

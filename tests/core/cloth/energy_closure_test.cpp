@@ -306,7 +306,9 @@ TEST(ClothEnergyClosure, VertexForceIsTheRowOfForces) {
   test::HandGrid g;
   g.kd = 0.3;
   const Model model = test::jittered_grid(g, 7u, 0.02);
-  const System system(model, test::gusty_wind_field());
+  // gravity, wind (m/s), air density, drag, lift, gust amplitude and frequency (Hz), air damping
+  const ForceField field{Vec3(0.0, 0.0, -9.81), Vec3(1.0, -0.5, 2.0), 1.2, 1.2, 0.4, 0.3, 1.5, 0.2};
+  const System system(model, field);
   Points f(model.x0.rows(), 3);
   const double t = 0.37;
   system.forces(t, model.x0, model.v0, f);
