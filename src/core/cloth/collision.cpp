@@ -330,8 +330,9 @@ void CollisionSet::add(std::unique_ptr<Obstacle> obstacle) {
 // removed is sum_i m_i (|v_i,before|^2 - |v_i,after|^2) / 2. Vertices are independent, so the
 // loop is parallel; only the two report sums are reductions (their summation order, and so their
 // last bits, depend on the thread count; positions and velocities do not). With a ContactLog, each
-// moved vertex sets its own flag and row of `before` in the loop (no races), and one serial sweep
-// over the flags after it lists them in increasing order (only when something moved).
+// vertex copies its row into `before` and a moved one sets its own flag in the loop (no races),
+// and one serial sweep over the flags after it lists them in increasing order (only when
+// something moved).
 CollisionReport CollisionSet::resolve(PointsRef x, PointsRef v, const Eigen::VectorXd& mass,
                                       const std::vector<std::uint8_t>& pinned, ContactLog* log) const {
   const Eigen::Index n = x.rows();
@@ -365,6 +366,9 @@ CollisionReport CollisionSet::resolve(PointsRef x, PointsRef v, const Eigen::Vec
   const bool any_pinned = !pinned.empty();
 #pragma omp parallel for schedule(static) reduction(+ : contacts, dissipated)
   for (Eigen::Index i = 0; i < n; ++i) {
+    if (moved_flags != nullptr) {
+      for (int d = 0; d < 3; ++d) before[d][i] = x(i, d);
+    }
     if (any_pinned && pinned[static_cast<std::size_t>(i)]) continue;
     Vec3 p = x.row(i).transpose();
     Vec3 vel = v.row(i).transpose();
@@ -390,10 +394,7 @@ CollisionReport CollisionSet::resolve(PointsRef x, PointsRef v, const Eigen::Vec
       touched = true;
     }
     if (touched) {
-      if (moved_flags != nullptr) {
-        moved_flags[i] = 1;
-        for (int d = 0; d < 3; ++d) before[d][i] = x(i, d);
-      }
+      if (moved_flags != nullptr) moved_flags[i] = 1;
       x.row(i) = p.transpose();
       v.row(i) = vel.transpose();
       ++contacts;

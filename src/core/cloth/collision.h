@@ -44,7 +44,8 @@ struct CollisionReport {
 struct ContactLog {
   std::vector<std::uint8_t> moved;  ///< #V flags, 1 where the last pass moved the vertex
   std::vector<int> vertices;        ///< the vertices the last pass moved, increasing
-  Points before;                    ///< #V by 3; the rows of `vertices`: positions before the pass
+  Points before;                    ///< #V by 3 positions before the pass (every row; none when
+                                    ///< the set has no obstacles)
 };
 
 /// A set of obstacles with a common thickness (m) and Coulomb friction coefficient.

@@ -264,9 +264,9 @@ double flush(SpringBatch& b) {
 
 double Simulator::projection_energy() const {
   // Every spring incident to a moved vertex, once: from its lower moved end. Per moved vertex i,
-  // the springs to higher vertices j (their position before the pass from the log's rows if j
-  // moved, else from x: no branch), then those to lower j that did not move (j that moved booked
-  // them; in a contact patch that branch is predictable). The moved vertices are cut into at most
+  // the springs to higher vertices j (positions before the pass from the log, which holds every
+  // vertex), then those to lower j that did not move (j that moved booked them; in a contact
+  // patch that branch is predictable). The moved vertices are cut into at most
   // kBlocks blocks of at least kBlockMin, depending only on their number, summed in parallel and
   // combined in order: the result does not depend on the thread count.
   constexpr int kBlocks = 8;
@@ -310,11 +310,10 @@ double Simulator::projection_energy() const {
       const std::size_t end = first + static_cast<std::size_t>(inc.count);
       for (std::size_t e = first; e < upper; ++e) {
         const int j = incident_other_[e];
-        const bool j_moved = moved[j] != 0;
         double d2 = 0.0, b2 = 0.0;
         for (int c = 0; c < 3; ++c) {
           const double d = xi[c] - x[c][j];
-          const double b = bi_[c] - (j_moved ? before[c] : x[c])[j];
+          const double b = bi_[c] - before[c][j];
           d2 += d * d;
           b2 += b * b;
         }
