@@ -308,24 +308,13 @@ double Simulator::projection_energy() const {
       const std::size_t upper =
           first + static_cast<std::size_t>(incident_upper_[static_cast<std::size_t>(i)]);
       const std::size_t end = first + static_cast<std::size_t>(inc.count);
-      for (std::size_t e = first; e < upper; ++e) {
+      for (std::size_t e = first; e < end; ++e) {
         const int j = incident_other_[e];
+        if (e >= upper && moved[j]) continue;  // a lower j that moved booked it
         double d2 = 0.0, b2 = 0.0;
         for (int c = 0; c < 3; ++c) {
           const double d = xi[c] - x[c][j];
           const double b = bi_[c] - before[c][j];
-          d2 += d * d;
-          b2 += b * b;
-        }
-        add(d2, b2, e);
-      }
-      for (std::size_t e = upper; e < end; ++e) {
-        const int j = incident_other_[e];
-        if (moved[j]) continue;  // booked with j
-        double d2 = 0.0, b2 = 0.0;
-        for (int c = 0; c < 3; ++c) {
-          const double d = xi[c] - x[c][j];
-          const double b = bi_[c] - x[c][j];
           d2 += d * d;
           b2 += b * b;
         }
