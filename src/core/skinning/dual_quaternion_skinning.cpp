@@ -43,11 +43,11 @@ void pack_dual_quaternions(const Transforms& transforms, double* dq) {
 // Skins vertex i with the packed dual quaternions (a.table; K > 0: compile-time influence count;
 // K == 0: runtime a.k). Returns false if an index is outside [0, njoints).
 struct DqsVertex {
-  template <int K, bool WithNormals, typename In, typename Out>
+  template <int K, bool WithNormals, bool Wide, typename In, typename Out>
   __attribute__((always_inline)) static inline bool apply(Eigen::Index i, const SkinRows<In, Out>& a);
 };
 
-template <int K, bool WithNormals, typename In, typename Out>
+template <int K, bool WithNormals, bool Wide, typename In, typename Out>
 __attribute__((always_inline)) inline bool DqsVertex::apply(Eigen::Index i, const SkinRows<In, Out>& a) {
   const Eigen::Index k = K > 0 ? K : a.k;
   const int* vi = a.idx + i * a.idx_stride;
@@ -64,26 +64,46 @@ __attribute__((always_inline)) inline bool DqsVertex::apply(Eigen::Index i, cons
   const unsigned jp = static_cast<unsigned>(vi[pivot]);
   if (jp >= njoints) return false;
   bool ok = true;
-  Vec4d pivot_real;
-  std::memcpy(&pivot_real, dq + 8 * jp, sizeof(pivot_real));
-  // Blend of the sign-corrected dual quaternions as two 4-wide values (real, dual).
-  Vec4d real = {0, 0, 0, 0}, dual = {0, 0, 0, 0};
-  for (Eigen::Index s = 0; s < k; ++s) {
-    const unsigned j_raw = static_cast<unsigned>(vi[s]);
-    const bool known = j_raw < njoints;
-    ok = ok && known;
-    const double* qj = dq + 8 * (known ? j_raw : 0u);
-    Vec4d a, e;
-    std::memcpy(&a, qj, sizeof(a));
-    std::memcpy(&e, qj + 4, sizeof(e));
-    const Vec4d prod = a * pivot_real;
-    const double dot = prod[0] + prod[1] + prod[2] + prod[3];
-    // Branch-free sign correction: random hemispheres would defeat the branch predictor.
-    const double w = known ? std::copysign(vw[s], dot) : 0.0;
-    real += w * a;
-    dual += w * e;
+  // Blend of the sign-corrected dual quaternions (real w x y z, dual w x y z). In the AVX2 copy as
+  // two 4-wide vector-extension values; in the generic copy as plain loops of fixed length, which
+  // the compiler vectorizes for its target (4-wide values there are not registers: they lived on
+  // the stack and made it several times slower). The sign correction is branch-free: random
+  // hemispheres would defeat the branch predictor.
+  double b[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  if constexpr (Wide) {
+    Vec4d pivot_real;
+    std::memcpy(&pivot_real, dq + 8 * jp, sizeof(pivot_real));
+    Vec4d real = {0, 0, 0, 0}, dual = {0, 0, 0, 0};
+    for (Eigen::Index s = 0; s < k; ++s) {
+      const unsigned j_raw = static_cast<unsigned>(vi[s]);
+      const bool known = j_raw < njoints;
+      ok = ok && known;
+      const double* qj = dq + 8 * (known ? j_raw : 0u);
+      Vec4d qa, qe;
+      std::memcpy(&qa, qj, sizeof(qa));
+      std::memcpy(&qe, qj + 4, sizeof(qe));
+      const Vec4d prod = qa * pivot_real;
+      const double dot = prod[0] + prod[1] + prod[2] + prod[3];
+      const double w = known ? std::copysign(vw[s], dot) : 0.0;
+      real += w * qa;
+      dual += w * qe;
+    }
+    for (int c = 0; c < 4; ++c) {
+      b[c] = real[c];
+      b[4 + c] = dual[c];
+    }
+  } else {
+    const double* pr = dq + 8 * jp;
+    for (Eigen::Index s = 0; s < k; ++s) {
+      const unsigned j_raw = static_cast<unsigned>(vi[s]);
+      const bool known = j_raw < njoints;
+      ok = ok && known;
+      const double* qj = dq + 8 * (known ? j_raw : 0u);
+      const double dot = qj[0] * pr[0] + qj[1] * pr[1] + qj[2] * pr[2] + qj[3] * pr[3];
+      const double w = known ? std::copysign(vw[s], dot) : 0.0;
+      for (int c = 0; c < 8; ++c) b[c] += w * qj[c];
+    }
   }
-  const double b[8] = {real[0], real[1], real[2], real[3], dual[0], dual[1], dual[2], dual[3]};
   const double x = static_cast<double>(p(i, 0));
   const double y = static_cast<double>(p(i, 1));
   const double z = static_cast<double>(p(i, 2));

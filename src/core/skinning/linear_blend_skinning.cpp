@@ -37,11 +37,11 @@ void pack_offsets(const Transforms& transforms, double* d) {
 // K == 0 the runtime a.k. Returns false if an index is outside [0, njoints) (that influence is
 // skipped).
 struct LbsVertex {
-  template <int K, bool WithNormals, typename In, typename Out>
+  template <int K, bool WithNormals, bool Wide, typename In, typename Out>
   __attribute__((always_inline)) static inline bool apply(Eigen::Index i, const SkinRows<In, Out>& a);
 };
 
-template <int K, bool WithNormals, typename In, typename Out>
+template <int K, bool WithNormals, bool Wide, typename In, typename Out>
 __attribute__((always_inline)) inline bool LbsVertex::apply(Eigen::Index i, const SkinRows<In, Out>& a) {
   const Eigen::Index k = K > 0 ? K : a.k;
   const int* vi = a.idx + i * a.idx_stride;
@@ -53,25 +53,42 @@ __attribute__((always_inline)) inline bool LbsVertex::apply(Eigen::Index i, cons
   const View<Out>& q = a.q;
   const View<Out>& qn = a.qn;
   bool ok = true;
-  // B = sum_s w_s D_j as three 4-wide rows (GCC vector extensions: AVX in the AVX2 copy, two SSE2
-  // halves otherwise). An unknown joint contributes nothing and is reported.
-  Vec4d r0 = {0, 0, 0, 0}, r1 = {0, 0, 0, 0}, r2 = {0, 0, 0, 0};
-  for (Eigen::Index s = 0; s < k; ++s) {
-    const unsigned j_raw = static_cast<unsigned>(vi[s]);
-    const bool known = j_raw < njoints;
-    ok = ok && known;
-    const unsigned j = known ? j_raw : 0u;
-    const double w = known ? vw[s] : 0.0;
-    const double* dj = d + 12 * j;
-    Vec4d a, b, c;
-    std::memcpy(&a, dj, sizeof(a));
-    std::memcpy(&b, dj + 4, sizeof(b));
-    std::memcpy(&c, dj + 8, sizeof(c));
-    r0 += w * a;
-    r1 += w * b;
-    r2 += w * c;
+  // B = sum_s w_s D_j, 12 values (the 3x4 rows). In the AVX2 copy as three 4-wide vector-extension
+  // rows (one FMA each per influence); in the generic copy as a plain loop of fixed length, which
+  // the compiler vectorizes for its target (SSE2, NEON): there 4-wide values are not registers and
+  // lived on the stack, several times slower. An unknown joint contributes nothing and is reported.
+  double b[12] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  if constexpr (Wide) {
+    Vec4d r0 = {0, 0, 0, 0}, r1 = {0, 0, 0, 0}, r2 = {0, 0, 0, 0};
+    for (Eigen::Index s = 0; s < k; ++s) {
+      const unsigned j_raw = static_cast<unsigned>(vi[s]);
+      const bool known = j_raw < njoints;
+      ok = ok && known;
+      const double w = known ? vw[s] : 0.0;
+      const double* dj = d + 12 * (known ? j_raw : 0u);
+      Vec4d ra, rb, rc;
+      std::memcpy(&ra, dj, sizeof(ra));
+      std::memcpy(&rb, dj + 4, sizeof(rb));
+      std::memcpy(&rc, dj + 8, sizeof(rc));
+      r0 += w * ra;
+      r1 += w * rb;
+      r2 += w * rc;
+    }
+    for (int c = 0; c < 4; ++c) {
+      b[c] = r0[c];
+      b[4 + c] = r1[c];
+      b[8 + c] = r2[c];
+    }
+  } else {
+    for (Eigen::Index s = 0; s < k; ++s) {
+      const unsigned j_raw = static_cast<unsigned>(vi[s]);
+      const bool known = j_raw < njoints;
+      ok = ok && known;
+      const double w = known ? vw[s] : 0.0;
+      const double* dj = d + 12 * (known ? j_raw : 0u);
+      for (int c = 0; c < 12; ++c) b[c] += w * dj[c];
+    }
   }
-  const double b[12] = {r0[0], r0[1], r0[2], r0[3], r1[0], r1[1], r1[2], r1[3], r2[0], r2[1], r2[2], r2[3]};
   const double x = static_cast<double>(p(i, 0));
   const double y = static_cast<double>(p(i, 1));
   const double z = static_cast<double>(p(i, 2));

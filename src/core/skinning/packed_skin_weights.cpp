@@ -63,39 +63,56 @@ void pack_offsets(const Transforms& transforms, double* d) {
 }
 
 // q_i = p_i + (sum_s w_s D_{j_s}) [p_i; 1] for vertices [0, count); K > 0 a compile-time influence
-// count, K == 0 the runtime k. Indices were checked when packed.
-#define ANIMKIT_PACKED_LBS_BODY                                                                  \
+// count, K == 0 the runtime k. Indices were checked when packed. WIDE: the copy compiled for AVX2,
+// which sums three 4-wide vector-extension rows; the generic copy sums a plain loop of 12 values
+// that the compiler vectorizes for its target (4-wide values there are not registers: they lived
+// on the stack and made it several times slower).
+#define ANIMKIT_PACKED_LBS_BODY(WIDE)                                                            \
   const Eigen::Index k = K > 0 ? K : k_runtime;                                                  \
   _Pragma("omp parallel for schedule(static) if (count > 4096)")                                 \
   for (Eigen::Index i = 0; i < count; ++i) {                                                     \
     const std::uint16_t* vi = idx + i * k;                                                       \
     const float* vw = wts + i * k;                                                               \
-    Vec4d r0 = {0, 0, 0, 0}, r1 = {0, 0, 0, 0}, r2 = {0, 0, 0, 0};                               \
-    for (Eigen::Index s = 0; s < k; ++s) {                                                       \
-      const double w = static_cast<double>(vw[s]);                                               \
-      const double* dj = d + 12 * static_cast<std::size_t>(vi[s]);                               \
-      Vec4d a, b, c;                                                                             \
-      std::memcpy(&a, dj, sizeof(a));                                                            \
-      std::memcpy(&b, dj + 4, sizeof(b));                                                        \
-      std::memcpy(&c, dj + 8, sizeof(c));                                                        \
-      r0 += w * a;                                                                               \
-      r1 += w * b;                                                                               \
-      r2 += w * c;                                                                               \
+    double r[12] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};                                         \
+    if constexpr (WIDE) {                                                                        \
+      Vec4d r0 = {0, 0, 0, 0}, r1 = {0, 0, 0, 0}, r2 = {0, 0, 0, 0};                             \
+      for (Eigen::Index s = 0; s < k; ++s) {                                                     \
+        const double w = static_cast<double>(vw[s]);                                             \
+        const double* dj = d + 12 * static_cast<std::size_t>(vi[s]);                             \
+        Vec4d a, b, c;                                                                           \
+        std::memcpy(&a, dj, sizeof(a));                                                          \
+        std::memcpy(&b, dj + 4, sizeof(b));                                                      \
+        std::memcpy(&c, dj + 8, sizeof(c));                                                      \
+        r0 += w * a;                                                                             \
+        r1 += w * b;                                                                             \
+        r2 += w * c;                                                                             \
+      }                                                                                          \
+      for (int c = 0; c < 4; ++c) {                                                              \
+        r[c] = r0[c];                                                                            \
+        r[4 + c] = r1[c];                                                                        \
+        r[8 + c] = r2[c];                                                                        \
+      }                                                                                          \
+    } else {                                                                                     \
+      for (Eigen::Index s = 0; s < k; ++s) {                                                     \
+        const double w = static_cast<double>(vw[s]);                                             \
+        const double* dj = d + 12 * static_cast<std::size_t>(vi[s]);                             \
+        for (int c = 0; c < 12; ++c) r[c] += w * dj[c];                                          \
+      }                                                                                          \
     }                                                                                            \
     const Scalar* pi = p + i * p_stride;                                                         \
     Scalar* qi = q + i * q_stride;                                                               \
     const double x = static_cast<double>(pi[0]);                                                 \
     const double y = static_cast<double>(pi[1]);                                                 \
     const double z = static_cast<double>(pi[2]);                                                 \
-    qi[0] = static_cast<Scalar>(x + (r0[0] * x + r0[1] * y + r0[2] * z + r0[3]));                \
-    qi[1] = static_cast<Scalar>(y + (r1[0] * x + r1[1] * y + r1[2] * z + r1[3]));                \
-    qi[2] = static_cast<Scalar>(z + (r2[0] * x + r2[1] * y + r2[2] * z + r2[3]));                \
+    qi[0] = static_cast<Scalar>(x + (r[0] * x + r[1] * y + r[2] * z + r[3]));                    \
+    qi[1] = static_cast<Scalar>(y + (r[4] * x + r[5] * y + r[6] * z + r[7]));                    \
+    qi[2] = static_cast<Scalar>(z + (r[8] * x + r[9] * y + r[10] * z + r[11]));                  \
   }
 
 template <int K, typename Scalar>
 void packed_rows(Eigen::Index count, Eigen::Index k_runtime, const Scalar* p, Eigen::Index p_stride,
                  const std::uint16_t* idx, const float* wts, const double* d, Scalar* q, Eigen::Index q_stride) {
-  ANIMKIT_PACKED_LBS_BODY
+  ANIMKIT_PACKED_LBS_BODY(false)
 }
 
 #if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
@@ -106,7 +123,7 @@ __attribute__((target("avx2,fma"))) void packed_rows_avx2(Eigen::Index count, Ei
                                                            Eigen::Index p_stride, const std::uint16_t* idx,
                                                            const float* wts, const double* d, Scalar* q,
                                                            Eigen::Index q_stride) {
-  ANIMKIT_PACKED_LBS_BODY
+  ANIMKIT_PACKED_LBS_BODY(true)
 }
 
 

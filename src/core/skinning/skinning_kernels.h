@@ -116,21 +116,23 @@ struct SkinRows {
 };
 
 // The parallel loop over all rows; returns the lowest row with an unknown joint, or count. Vertex
-// is a kernel type with `template <int K, bool WithNormals, class In, class Out> static bool
-// apply(Eigen::Index i, const SkinRows<In, Out>&)` (K > 0: compile-time influence count, K == 0:
-// runtime a.k; false when a joint index is outside [0, njoints)).
-#define ANIMKIT_SKIN_ROWS_LOOP                                                              \
-  const Eigen::Index count = a.count;                                                       \
-  Eigen::Index bad = count;                                                                 \
-  _Pragma("omp parallel for schedule(static) reduction(min : bad) if (count > 4096)")       \
-  for (Eigen::Index i = 0; i < count; ++i) {                                                \
-    if (!Vertex::template apply<K, WithNormals, In, Out>(i, a)) bad = i < bad ? i : bad;    \
-  }                                                                                         \
+// is a kernel type with `template <int K, bool WithNormals, bool Wide, class In, class Out> static
+// bool apply(Eigen::Index i, const SkinRows<In, Out>&)` (K > 0: compile-time influence count,
+// K == 0: runtime a.k; Wide: the copy compiled for AVX2, where 4-wide vector-extension values are
+// registers (in the generic copy they are not: a kernel then uses plain loops the compiler
+// vectorizes for the target); false when a joint index is outside [0, njoints)).
+#define ANIMKIT_SKIN_ROWS_LOOP(WIDE)                                                              \
+  const Eigen::Index count = a.count;                                                             \
+  Eigen::Index bad = count;                                                                       \
+  _Pragma("omp parallel for schedule(static) reduction(min : bad) if (count > 4096)")             \
+  for (Eigen::Index i = 0; i < count; ++i) {                                                      \
+    if (!Vertex::template apply<K, WithNormals, WIDE, In, Out>(i, a)) bad = i < bad ? i : bad;    \
+  }                                                                                               \
   return bad;
 
 template <class Vertex, int K, bool WithNormals, typename In, typename Out>
 Eigen::Index skin_rows(const SkinRows<In, Out>& a) {
-  ANIMKIT_SKIN_ROWS_LOOP
+  ANIMKIT_SKIN_ROWS_LOOP(false)
 }
 
 #if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
@@ -139,7 +141,7 @@ Eigen::Index skin_rows(const SkinRows<In, Out>& a) {
 // kernels' 4-wide vector-extension arithmetic becomes single AVX instructions and FMAs.
 template <class Vertex, int K, bool WithNormals, typename In, typename Out>
 __attribute__((target("avx2,fma"))) Eigen::Index skin_rows_avx2(const SkinRows<In, Out>& a) {
-  ANIMKIT_SKIN_ROWS_LOOP
+  ANIMKIT_SKIN_ROWS_LOOP(true)
 }
 #endif
 #undef ANIMKIT_SKIN_ROWS_LOOP
