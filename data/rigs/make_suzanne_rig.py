@@ -22,9 +22,11 @@ import animkit
 from vtkmodules.util.numpy_support import numpy_to_vtk
 from vtkmodules.vtkCommonCore import vtkIntArray, vtkPoints, vtkStringArray
 from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
-from vtkmodules.vtkIOXML import vtkXMLMultiBlockDataWriter, vtkXMLPolyDataReader
+from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+from make_tail_rig import write_rig  # noqa: E402 (the demo rigs' writer, beside this script)
 SUZANNE = os.path.join(os.path.dirname(HERE), "suzanne")
 TARGETS = ("Inflate", "Twist", "EarsUp")
 
@@ -144,13 +146,7 @@ def build(out_path):
     rig.SetValueInterpolation(rig.VALUE_CATMULL_ROM)
     rig.CycleOn()
 
-    writer = vtkXMLMultiBlockDataWriter()
-    writer.SetInputConnection(rig.GetOutputPort())
-    writer.SetFileName(out_path)
-    writer.SetDataModeToBinary()
-    writer.SetCompressorTypeToZLib()
-    if not writer.Write():
-        raise SystemExit("could not write %s" % out_path)
+    write_rig(rig, out_path)
     return rig, weights
 
 

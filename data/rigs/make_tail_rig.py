@@ -104,6 +104,13 @@ def build(out_path):
     rig.SetValueInterpolation(rig.VALUE_CATMULL_ROM)
     rig.CycleOn()
 
+    write_rig(rig, out_path)
+    return rig
+
+
+def write_rig(rig, out_path):
+    """Writes the rig multiblock of `rig` (a vtkRigBuilder) to `out_path` (.vtm and a folder of .vtp
+    files beside it), binary and zlib-compressed (the demo rigs' format)."""
     writer = vtkXMLMultiBlockDataWriter()
     writer.SetInputConnection(rig.GetOutputPort())
     writer.SetFileName(out_path)
@@ -111,7 +118,6 @@ def build(out_path):
     writer.SetCompressorTypeToZLib()
     if not writer.Write():
         raise SystemExit("could not write %s" % out_path)
-    return rig
 
 
 if __name__ == "__main__":

@@ -15,6 +15,7 @@ import animkit
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonDataModel import vtkPolyData
 from vtkmodules.vtkIOXML import vtkXMLMultiBlockDataReader, vtkXMLPolyDataReader
+from test_skinning_rig import quat_mul, slerp
 from vtk_errors import ErrorObserver
 
 DATA = os.environ.get("ANIMKIT_DATA_DIR", os.path.join(os.path.dirname(__file__), "..", "..", "data"))
@@ -53,19 +54,6 @@ def suzanne(name):
 # --- numpy reference of the keyframe interpolation (the formulas of src/core/keyframe) -----------
 
 
-def qmul(a, b):
-    w1, x1, y1, z1 = a
-    w2, x2, y2, z2 = b
-    return np.array(
-        [
-            w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
-            w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
-            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
-        ]
-    )
-
-
 def qconj(q):
     return np.array([q[0], -q[1], -q[2], -q[3]])
 
@@ -80,15 +68,6 @@ def qexp(v):
     return np.concatenate([[np.cos(a)], (np.sin(a) / a if a > 1e-12 else 1.0) * v])
 
 
-def slerp(q0, q1, u):
-    if np.dot(q0, q1) < 0:
-        q1 = -q1
-    omega = np.arccos(np.clip(np.dot(q0, q1), -1.0, 1.0))
-    if omega < 1e-12:
-        return q0
-    return (np.sin((1 - u) * omega) * q0 + np.sin(u * omega) * q1) / np.sin(omega)
-
-
 def squad_cyclic(times, quats, t):
     """Shoemake's squad through cyclic keys: a_k = q_k exp(-(log(q_k^-1 q_k+1) + log(q_k^-1 q_k-1)) / 4),
     the end keys' neighbours taken across the seam; squad = slerp(slerp(q_k, q_k+1, u),
@@ -100,7 +79,7 @@ def squad_cyclic(times, quats, t):
         prev = quats[k - 1] if k > 0 else quats[n - 2]
         nxt = quats[k + 1] if k < n - 1 else quats[1]
         qi = qconj(quats[k])
-        a = qmul(quats[k], qexp(-0.25 * (qlog(qmul(qi, nxt)) + qlog(qmul(qi, prev)))))
+        a = quat_mul(quats[k], qexp(-0.25 * (qlog(quat_mul(qi, nxt)) + qlog(quat_mul(qi, prev)))))
         return a / np.linalg.norm(a)
 
     k = min(np.searchsorted(times, t, side="right") - 1, n - 2)
@@ -145,7 +124,7 @@ def forward_kinematics(skeleton, rotations):
     out = np.zeros((len(parents), 4, 4))
     for j, parent in enumerate(parents):
         local = np.eye(4)
-        local[:3, :3] = rotation_matrix(qmul(bind_q[j], rotations[j]))
+        local[:3, :3] = rotation_matrix(quat_mul(bind_q[j], rotations[j]))
         local[:3, 3] = bind_t[j]
         out[j] = local if parent < 0 else out[parent] @ local
     return out

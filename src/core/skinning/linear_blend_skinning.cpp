@@ -58,14 +58,14 @@ __attribute__((always_inline)) inline bool LbsVertex::apply(Eigen::Index i, cons
   // the compiler vectorizes for its target (SSE2, NEON): there 4-wide values are not registers and
   // lived on the stack, several times slower. An unknown joint contributes nothing and is reported.
   double b[12] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
-  if constexpr (Wide) {
-    Vec4d r0 = {0, 0, 0, 0}, r1 = {0, 0, 0, 0}, r2 = {0, 0, 0, 0};
-    for (Eigen::Index s = 0; s < k; ++s) {
-      const unsigned j_raw = static_cast<unsigned>(vi[s]);
-      const bool known = j_raw < njoints;
-      ok = ok && known;
-      const double w = known ? vw[s] : 0.0;
-      const double* dj = d + 12 * (known ? j_raw : 0u);
+  Vec4d r0 = {0, 0, 0, 0}, r1 = {0, 0, 0, 0}, r2 = {0, 0, 0, 0};  // the AVX2 copy's rows
+  for (Eigen::Index s = 0; s < k; ++s) {
+    const unsigned j_raw = static_cast<unsigned>(vi[s]);
+    const bool known = j_raw < njoints;
+    ok = ok && known;
+    const double w = known ? vw[s] : 0.0;
+    const double* dj = d + 12 * (known ? j_raw : 0u);
+    if constexpr (Wide) {
       Vec4d ra, rb, rc;
       std::memcpy(&ra, dj, sizeof(ra));
       std::memcpy(&rb, dj + 4, sizeof(rb));
@@ -73,20 +73,15 @@ __attribute__((always_inline)) inline bool LbsVertex::apply(Eigen::Index i, cons
       r0 += w * ra;
       r1 += w * rb;
       r2 += w * rc;
+    } else {
+      for (int c = 0; c < 12; ++c) b[c] += w * dj[c];
     }
+  }
+  if constexpr (Wide) {
     for (int c = 0; c < 4; ++c) {
       b[c] = r0[c];
       b[4 + c] = r1[c];
       b[8 + c] = r2[c];
-    }
-  } else {
-    for (Eigen::Index s = 0; s < k; ++s) {
-      const unsigned j_raw = static_cast<unsigned>(vi[s]);
-      const bool known = j_raw < njoints;
-      ok = ok && known;
-      const double w = known ? vw[s] : 0.0;
-      const double* dj = d + 12 * (known ? j_raw : 0u);
-      for (int c = 0; c < 12; ++c) b[c] += w * dj[c];
     }
   }
   const double x = static_cast<double>(p(i, 0));

@@ -17,16 +17,17 @@
 namespace vtkAnimKitKeptArrays
 {
 
-/// `slot` made writable with `tuples` tuples of `components` components of type `ArrayT`, named
-/// `name` and marked modified: the kept array when only `slot` holds it, else a new one (which
-/// replaces it in `slot`). Its values are the previous frame's (or uninitialized): the caller
-/// overwrites them all.
-template <typename ArrayT>
-ArrayT* Writable(vtkSmartPointer<ArrayT>& slot, const char* name, int components, vtkIdType tuples)
+namespace detail
 {
-  if (!slot || slot->GetReferenceCount() != 1 || slot->GetNumberOfComponents() != components)
+/// The body of both Writable: `slot` kept when only it holds an array of `components` components
+/// that `fits` accepts, else replaced by make(); then sized to `tuples`, named and marked modified.
+template <typename ArrayT, typename Make, typename Fits>
+ArrayT* Refit(vtkSmartPointer<ArrayT>& slot, const char* name, int components, vtkIdType tuples, Make&& make,
+  Fits&& fits)
+{
+  if (!slot || slot->GetReferenceCount() != 1 || slot->GetNumberOfComponents() != components || !fits(slot.Get()))
   {
-    slot = vtkSmartPointer<ArrayT>::New();
+    slot = make();
     slot->SetNumberOfComponents(components);
   }
   if (slot->GetNumberOfTuples() != tuples)
@@ -37,24 +38,31 @@ ArrayT* Writable(vtkSmartPointer<ArrayT>& slot, const char* name, int components
   slot->Modified();
   return slot;
 }
+} // namespace detail
+
+/// `slot` made writable with `tuples` tuples of `components` components of type `ArrayT`, named
+/// `name` and marked modified: the kept array when only `slot` holds it, else a new one (which
+/// replaces it in `slot`). Its values are the previous frame's (or uninitialized): the caller
+/// overwrites them all.
+template <typename ArrayT>
+ArrayT* Writable(vtkSmartPointer<ArrayT>& slot, const char* name, int components, vtkIdType tuples)
+{
+  return detail::Refit(
+    slot, name, components, tuples, [] { return vtkSmartPointer<ArrayT>::New(); }, [](ArrayT*) { return true; });
+}
 
 /// The same for an array whose type is chosen at run time (VTK_FLOAT, VTK_DOUBLE, ...).
 inline vtkDataArray* Writable(
   vtkSmartPointer<vtkDataArray>& slot, int dataType, const char* name, int components, vtkIdType tuples)
 {
-  if (!slot || slot->GetReferenceCount() != 1 || slot->GetDataType() != dataType ||
-    slot->GetNumberOfComponents() != components)
-  {
-    slot.TakeReference(vtkDataArray::CreateDataArray(dataType));
-    slot->SetNumberOfComponents(components);
-  }
-  if (slot->GetNumberOfTuples() != tuples)
-  {
-    slot->SetNumberOfTuples(tuples);
-  }
-  slot->SetName(name);
-  slot->Modified();
-  return slot;
+  return detail::Refit(
+    slot, name, components, tuples,
+    [dataType] {
+      vtkSmartPointer<vtkDataArray> a;
+      a.TakeReference(vtkDataArray::CreateDataArray(dataType));
+      return a;
+    },
+    [dataType](vtkDataArray* a) { return a->GetDataType() == dataType; });
 }
 
 /// `slot` made writable as `n` points of type `dataType` (VTK_FLOAT or VTK_DOUBLE) whose data
