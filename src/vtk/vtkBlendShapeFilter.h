@@ -35,8 +35,10 @@
  * type), else in double; see animkit::DeltaPrecision.
  *
  * The computation is ExecuteBlend (base, targets, time -> output), which RequestData calls with its
- * inputs and which vtkRigAnimation calls directly, without a pipeline, on the filter object it holds
- * (one executive for its blendshapes-then-skinning frame); the stored deltas (rebuilt when an input
+ * inputs; its step BlendArrays (the blended arrays, without building an output) is what
+ * vtkRigAnimation calls directly, without a pipeline, on the filter object it holds (one executive
+ * for its blendshapes-then-skinning frame). The output arrays are kept and overwritten in place
+ * while nobody else holds them (private/vtkAnimKitKeptArrays.h); the stored deltas (rebuilt when an input
  * or its MTime changes) and the built weight tracks (kept while the filter's MTime is unchanged)
  * live in the filter object either way.
  *

@@ -38,9 +38,11 @@
  * a non-rigid WorldTransform for DQS; the message names the array, joint or vertex.
  *
  * The computation is ExecuteSkinning (mesh, posed skeleton -> output), which RequestData calls with
- * its inputs and which vtkRigAnimation calls directly, without a pipeline, on the filter object it
- * holds (one executive for its blendshapes-then-skinning frame); the caches above live in the
- * filter object either way.
+ * its inputs; its step SkinArrays (the skinned points and normals, without building an output) is
+ * what vtkRigAnimation calls directly, without a pipeline, on the filter object it holds (one
+ * executive for its blendshapes-then-skinning frame). The output arrays are kept and overwritten in
+ * place while nobody else holds them (private/vtkAnimKitKeptArrays.h); the caches above live in
+ * the filter object either way.
  *
  * Executive: outside ParaView (which installs its own vtkPVCompositeDataPipeline on every proxy)
  * the filter runs under a vtkStreamingDemandDrivenPipeline rather than VTK's default

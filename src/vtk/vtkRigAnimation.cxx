@@ -161,9 +161,9 @@ struct vtkRigAnimation::Internals
   double Range[2] = { 0.0, 0.0 };
   bool HasKeys = false;
 
-  // The two steps: the filters' own computation (ExecuteBlend, ExecuteSkinning) with their settings
-  // and caches, called directly (the filter objects are in no pipeline, so a frame costs this
-  // filter's executive pass only).
+  // The two steps: the filters' own computation (BlendArrays, SkinArrays) with their settings and
+  // caches, called directly (the filter objects are in no pipeline, so a frame costs this filter's
+  // executive pass only).
   vtkNew<vtkBlendShapeFilter> Blend;
   vtkNew<vtkLinearBlendSkinning> Skin;
   std::vector<vtkPolyData*> TargetData;

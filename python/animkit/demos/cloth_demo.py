@@ -100,7 +100,8 @@ def plot_energy(path, table, status):
     top.plot(t, gravity, label="gravity (relative to t = 0)")
     top.plot(t, col["WindWork"], label="work done by the wind")
     top.plot(t, col["ContactWork"], label="work done by the obstacles (contact projection)")
-    top.plot(t, col["PinWork"], label="work done by driven pins")
+    if np.any(col["PinWork"] != 0.0):  # the demo's pins are fixed: they do no work
+        top.plot(t, col["PinWork"], label="work done by driven pins")
     top.plot(t, col["Dissipated"], label="dissipated (damping, friction)")
     top.plot(t, col["Total"] - col["Total"][0], "k--", label="ledger total - total(0)")
     top.set_ylabel("energy (J)")
